@@ -1,0 +1,30 @@
+"""pdegran: pattern formation in vertically vibrated granular layers, for py-pde.
+
+The model of Ko, Jeong and Moon maps the density of a granular layer from one
+layer-plate collision to the next: a nonlocal, mass-conserving grain transfer within a
+disc, then diffusion. Importing the package registers its solver (``"granular"``) with
+py-pde.
+"""
+
+from __future__ import annotations
+
+from .condition import Condition
+from .functions import paper_mobility, paper_slope
+from .initial import initial_state
+from .model import GranularPDE
+from .solver import GranularMapSolver
+from .stages import case2_fraction, diffuse, transfer
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Condition",
+    "GranularMapSolver",
+    "GranularPDE",
+    "case2_fraction",
+    "diffuse",
+    "initial_state",
+    "paper_mobility",
+    "paper_slope",
+    "transfer",
+]

@@ -1,0 +1,564 @@
+"""Analysis of two-dimensional patterns: spectra, pattern class, oscillons, period.
+
+The functions work on any scalar field on a two-dimensional periodic
+:class:`~pde.grids.CartesianGrid` and on plain two-dimensional arrays, which are
+treated as fields on a periodic grid with unit spacing whose cell :math:`i` sits at
+coordinate :math:`i`. All length scales used internally (smoothing, the size of the
+neighbourhood in which extrema are sought, the window of the amplitude envelope) are
+measured in units of the pattern's own dominant wavelength, so the same thresholds
+apply to patterns of any size and on any grid spacing.
+
+.. autosummary::
+   :nosignatures:
+
+   structure_factor
+   dominant_wavelength
+   classify
+   find_oscillons
+   period
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from scipy import fft, ndimage
+from scipy.spatial import cKDTree
+
+__all__ = [
+    "Oscillons",
+    "PatternClass",
+    "StructureFactor",
+    "classify",
+    "dominant_wavelength",
+    "find_oscillons",
+    "period",
+    "structure_factor",
+]
+
+_logger = logging.getLogger(__name__)
+
+PatternKind = Literal["flat", "stripes", "squares", "hexagons", "localized", "disordered"]
+Arrangement = Literal["none", "single", "dipole", "tetramer", "chain", "cluster"]
+
+# --- thresholds and scales --------------------------------------------------------
+FLAT_AMPLITUDE = 1e-2
+"""float: A field is flat when its standard deviation is below this fraction of
+``max(|mean|, 1)``. It is the onset criterion of the prototype runs (std > 0.1 at mean
+density 10): fresh grid noise (1e-3 around 10, std 6e-5) lies two decades below it and
+saturated patterns (relative std 0.1 to 1) one to two decades above it."""
+
+MIN_REPEATS = 2
+"""int: The dominant wavelength is sought among wavelengths that fit at least this many
+times into the shorter side of the box; longer modulations are the envelope of a
+localized structure or a drift of the mean, not a pattern."""
+
+SMOOTHING = 1 / 8
+"""float: Width of the Gaussian (in wavelengths) applied before extrema and gradients
+are taken. It removes grid-scale noise and breaks plateaus (emptied sites) while it
+damps the pattern's own mode only by a factor exp(-(2 pi / 8)^2 / 2) = 0.73."""
+
+COHERENCE_WINDOW = 1 / 2
+"""float: Width of the Gaussian (in wavelengths) over which the structure tensor is
+averaged. Half a wavelength averages over a whole unit cell: the residual modulation of
+the tensor at the wave number 2k of a stripe or sqrt(2) k of squares is below 1e-4."""
+
+ENVELOPE_WINDOW = 1 / 2
+"""float: Width of the Gaussian (in wavelengths) that turns the local deviation from the
+background into an amplitude envelope. Like :data:`COHERENCE_WINDOW` it averages over a
+unit cell (residual modulation below 1 %) and still resolves patches a few wavelengths
+wide."""
+
+COVERAGE_LEVEL = 1 / 2
+"""float: The pattern covers the part of the domain where the amplitude envelope exceeds
+this fraction of its maximum: the usual full-width-at-half-maximum definition of a
+structure's extent."""
+
+LOCALIZED_COVERAGE = 1 / 2
+"""float: A pattern that covers less than this fraction of the domain is localized: it
+occupies a minority of the area while the rest stays flat. Domain-filling patterns,
+including polycrystals whose amplitude drops at grain boundaries, cover more than 0.9;
+the localized structures of the paper (a few cells) cover a few percent."""
+
+SPOT_NEIGHBOURHOOD = 1 / 2
+"""float: Side (in wavelengths) of the square neighbourhood in which a spot must be the
+extremum. It is well below the nearest-neighbour distances of the lattices of interest
+(square 1, triangular 2/sqrt(3), honeycomb 2/3 wavelengths) and suppresses the shallow
+wiggles that noise adds along ridges."""
+
+SPOT_LEVEL = 1 / 2
+"""float: A spot must deviate from the mean by at least this many standard deviations.
+Lattice sites of sinusoidal superpositions lie at 1.2 to 2.5 standard deviations, so
+they are all kept, while noise wiggles in flat regions are dropped."""
+
+ORDER_THRESHOLD = 0.7
+"""float: A spot set forms a lattice when its mean local bond-orientational order
+(psi4 or psi6) reaches this value. For n bonds in random directions the expected
+|<exp(i n theta)>| is sqrt(pi / (4 n)) = 0.36 (n = 6) and 0.44 (n = 4); extrema of
+band-limited noise score about 0.5, perfect lattices 1 and polycrystals with grain
+boundaries and dislocations 0.8 to 0.95."""
+
+STRIPE_COHERENCE = 0.5
+"""float: A pattern is striped when the gradient-energy weighted coherence of the
+structure tensor reaches this value. One plane wave gives 1 and superpositions of
+equally strong waves in two or three directions (squares, hexagons) give 0; band-limited
+isotropic noise gives about 0.25 and labyrinthine stripes about 0.8."""
+
+OSCILLON_LEVEL = 0.4
+"""float: A localized excitation must deviate from the background by at least this
+fraction of the strongest deviation. Down-phase oscillons of a density field are
+bounded by the emptied state and reach about half the height of up-phase ones, while the
+shallow rings that mass conservation digs around an excitation stay near a quarter of
+its height."""
+
+OSCILLON_BOND_RANGE = 3.0
+"""float: Two excitations are bound (parts of one structure) when their distance is
+below this multiple of the sum of their equivalent radii (radius of the disc with the
+area above the detection level). Neighbouring sites of sinusoidal lattices are about
+2.3 such radii apart."""
+
+ANGLE_TOLERANCE = np.pi / 9
+"""float: Angular tolerance (20 degrees) when matching the geometry of an oscillon
+structure, the angle between bonds of a tetramer, or the bend of a chain."""
+
+STATIC_ATOL = 1e-9
+"""float: A sequence is static (period 1) when its change per step is below this
+fraction of its magnitude: six decades above double-precision round-off accumulated
+over many steps, and far below any change a pattern makes."""
+
+
+# --- result classes -----------------------------------------------------------------
+@dataclass(frozen=True)
+class StructureFactor:
+    """Radially and angularly resolved power spectrum of a field with its mean removed.
+
+    The power is normalised so that its sum over all modes equals the variance of the
+    field. `power` is summed over shells of width `dk` around the wave numbers `k`,
+    i.e. it is the power per interval of wave number. `angular_power` is the power of
+    the modes in the dominant shell (the bin of `k_peak` and its two neighbours) per
+    direction of the wave vector, folded into [0, pi).
+    """
+
+    k: np.ndarray
+    """:class:`~numpy.ndarray`: centres of the wave-number bins"""
+    power: np.ndarray
+    """:class:`~numpy.ndarray`: radial power S(k) summed over each shell"""
+    angles: np.ndarray
+    """:class:`~numpy.ndarray`: centres of the angle bins in [0, pi)"""
+    angular_power: np.ndarray
+    """:class:`~numpy.ndarray`: power of the dominant shell per angle bin"""
+    k_peak: float
+    """float: power-weighted wave number of the dominant shell"""
+
+    @property
+    def dk(self) -> float:
+        """float: width of the wave-number bins"""
+        return float(self.k[1] - self.k[0]) if len(self.k) > 1 else float(self.k[0])
+
+    @property
+    def wavelength(self) -> float:
+        """float: dominant wavelength 2 pi / k_peak (inf for a flat field)"""
+        return 2 * np.pi / self.k_peak if self.k_peak > 0 else np.inf
+
+    @property
+    def peak_angles(self) -> np.ndarray:
+        """:class:`~numpy.ndarray`: angles of the local maxima of `angular_power`
+        that carry at least half the power of the strongest direction, strongest
+        first."""
+        p = self.angular_power
+        is_max = (p >= np.roll(p, 1)) & (p > np.roll(p, -1)) & (p >= p.max() / 2)
+        idx = np.flatnonzero(is_max)
+        return self.angles[idx[np.argsort(p[idx])[::-1]]]
+
+
+@dataclass(frozen=True)
+class PatternClass:
+    """Verdict of :func:`classify` with the numbers it is based on."""
+
+    kind: PatternKind
+    """str: one of "flat", "stripes", "squares", "hexagons", "localized" and
+    "disordered\""""
+    wavelength: float
+    """float: dominant wavelength in units of the grid coordinates"""
+    amplitude: float
+    """float: half the range (max - min) / 2 of the field"""
+    psi4: float
+    """float: mean local four-fold bond order of the spots of sign `spot_sign`"""
+    psi6: float
+    """float: mean local six-fold bond order of the spots of sign `spot_sign`"""
+    stripe_coherence: float
+    """float: gradient-energy weighted coherence of the structure tensor"""
+    coverage: float
+    """float: fraction of the area covered by the pattern"""
+    spot_sign: int
+    """int: +1 if spots are density peaks, -1 if they are cells (holes), 0 if the
+    pattern has no spots (flat, stripes, disordered)"""
+    n_spots: int = 0
+    """int: number of detected spots of sign `spot_sign`"""
+
+    @property
+    def phase(self) -> str | None:
+        """str or None: "peaks" (peak phase), "cells" (cellular phase) or None"""
+        return {1: "peaks", -1: "cells"}.get(self.spot_sign)
+
+
+@dataclass(frozen=True)
+class Oscillons:
+    """Localized excitations found by :func:`find_oscillons`."""
+
+    positions: np.ndarray
+    """:class:`~numpy.ndarray`: (n, 2) positions in grid coordinates"""
+    phases: np.ndarray
+    """:class:`~numpy.ndarray`: (n,) +1 for excitations above the background (up),
+    -1 for those below it (down)"""
+    radii: np.ndarray
+    """:class:`~numpy.ndarray`: (n,) equivalent radius of the area above the level"""
+    box: np.ndarray
+    """:class:`~numpy.ndarray`: (2,) periodic box lengths"""
+
+    @property
+    def count(self) -> int:
+        """int: number of excitations"""
+        return len(self.phases)
+
+    def separations(self) -> np.ndarray:
+        """Pairwise minimum-image displacement vectors.
+
+        Returns:
+            :class:`~numpy.ndarray`: (n, n, 2) array whose entry [i, j] points from
+            excitation i to excitation j
+        """
+        d = self.positions[None, :, :] - self.positions[:, None, :]
+        return d - self.box * np.round(d / self.box)
+
+    @property
+    def arrangement(self) -> Arrangement:
+        """str: geometry of the excitations as one bound structure.
+
+        "none" and "single" for zero and one excitation; "dipole" for two bound
+        excitations of opposite phase; "tetramer" for four bound excitations, one in
+        the centre and three around it at about 120 degrees; "chain" for three or more
+        bound excitations on a line with alternating phases; "cluster" for anything
+        else, including excitations that are not all bound into one structure.
+        """
+        n = self.count
+        if n < 2:
+            return "single" if n == 1 else "none"
+        sep = self.separations()
+        dist = np.hypot(sep[..., 0], sep[..., 1])
+        bonded = dist < OSCILLON_BOND_RANGE * (self.radii[:, None] + self.radii[None, :])
+        if not _is_connected(bonded):
+            return "cluster"
+        if n == 2:
+            return "dipole" if self.phases[0] != self.phases[1] else "cluster"
+        if n == 4 and _is_tetramer(sep, dist):
+            return "tetramer"
+        if _is_chain(sep, dist, self.phases):
+            return "chain"
+        return "cluster"
+
+
+# --- input handling -----------------------------------------------------------------
+def _field_data(field) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Return data, grid spacing and coordinate of the first cell of a 2-D field.
+
+    Args:
+        field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
+            A scalar field on a two-dimensional periodic Cartesian grid or a 2-D array
+
+    Returns:
+        tuple: the data (float array), the spacing (2,) and the origin (2,)
+    """
+    grid = getattr(field, "grid", None)
+    if grid is None:
+        data = np.asarray(field, dtype=float)
+        spacing, origin = np.ones(2), np.zeros(2)
+    else:
+        from pde import CartesianGrid
+
+        if not isinstance(grid, CartesianGrid):
+            msg = f"Field must be defined on a CartesianGrid, not {grid.__class__.__name__}"
+            raise ValueError(msg)
+        if not all(grid.periodic):
+            msg = "Field must be defined on a grid that is periodic along all axes"
+            raise ValueError(msg)
+        data = np.asarray(field.data, dtype=float)
+        spacing = np.asarray(grid.discretization, dtype=float)
+        origin = np.array([b[0] for b in grid.axes_bounds], dtype=float) + spacing / 2
+    if data.ndim != 2:
+        msg = f"Field must be two-dimensional scalar data, got shape {data.shape}"
+        raise ValueError(msg)
+    if min(data.shape) < 4:
+        msg = f"Field needs at least 4 cells along each axis, got shape {data.shape}"
+        raise ValueError(msg)
+    if not np.all(np.isfinite(data)):
+        msg = "Field contains non-finite values"
+        raise ValueError(msg)
+    return data, spacing, origin
+
+
+# --- spectra ------------------------------------------------------------------------
+@dataclass(frozen=True)
+class _Spectrum:
+    """Power of all modes of the half-plane FFT with their wave vectors."""
+
+    power: np.ndarray  # power of each rfft mode, counting its conjugate partner
+    kx: np.ndarray
+    ky: np.ndarray
+    kmag: np.ndarray
+    dk: float
+    k_min: float  # smallest wave number considered a pattern
+    transform: np.ndarray  # rfft2 of the mean-free data
+
+
+def _spectrum(data: np.ndarray, spacing: np.ndarray) -> _Spectrum:
+    """Half-plane power spectrum of mean-free data, normalised to the variance."""
+    nx, ny = data.shape
+    transform = fft.rfft2(data - data.mean())
+    weight = np.full(transform.shape[1], 2.0)
+    weight[0] = 1.0
+    if ny % 2 == 0:
+        weight[-1] = 1.0  # the Nyquist column has no partner either
+    power = np.abs(transform) ** 2 * weight / (nx * ny) ** 2
+    kx = 2 * np.pi * fft.fftfreq(nx, spacing[0])[:, None]
+    ky = 2 * np.pi * fft.rfftfreq(ny, spacing[1])[None, :]
+    lengths = np.array(data.shape) * spacing
+    return _Spectrum(
+        power=power,
+        kx=kx,
+        ky=ky,
+        kmag=np.hypot(kx, ky),
+        dk=2 * np.pi / lengths.min(),
+        k_min=MIN_REPEATS * 2 * np.pi / lengths.min(),
+        transform=transform,
+    )
+
+
+def _peak_shell(spec: _Spectrum) -> tuple[np.ndarray, np.ndarray, float]:
+    """Radial spectrum and the power-weighted wave number of its dominant shell.
+
+    Returns:
+        tuple: bin centres, radial power and k_peak (0 if there is no power)
+    """
+    index = np.rint(spec.kmag / spec.dk).astype(int)
+    radial = np.bincount(index.ravel(), spec.power.ravel())
+    k = spec.dk * np.arange(len(radial))
+    candidates = np.where(k >= spec.k_min - spec.dk / 2, radial, 0.0)
+    peak = int(np.argmax(candidates))
+    if candidates[peak] <= 0:
+        return k, radial, 0.0
+    shell = (np.abs(index - peak) <= 1) & (spec.kmag >= spec.k_min - spec.dk / 2)
+    w = spec.power[shell]
+    return k, radial, float(np.sum(w * spec.kmag[shell]) / np.sum(w))
+
+
+def structure_factor(field, *, n_angles: int = 36) -> StructureFactor:
+    """Radially and angularly resolved power spectrum of a field.
+
+    Args:
+        field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
+            Scalar field on a 2-D periodic Cartesian grid, or a 2-D array (spacing 1)
+        n_angles (int):
+            Number of angle bins covering [0, pi)
+
+    Returns:
+        :class:`StructureFactor`: the spectrum of the field with its mean removed
+    """
+    if n_angles < 1:
+        msg = f"n_angles must be positive, got {n_angles}"
+        raise ValueError(msg)
+    data, spacing, _ = _field_data(field)
+    spec = _spectrum(data, spacing)
+    k, radial, k_peak = _peak_shell(spec)
+    angles = (np.arange(n_angles) + 0.5) * np.pi / n_angles
+    angular = np.zeros(n_angles)
+    if k_peak > 0:
+        shell = np.abs(spec.kmag - k_peak) <= 1.5 * spec.dk
+        theta = np.mod(np.arctan2(spec.ky, spec.kx), np.pi)
+        bins = np.minimum((theta * n_angles / np.pi).astype(int), n_angles - 1)
+        angular = np.bincount(bins[shell], spec.power[shell], minlength=n_angles)
+    return StructureFactor(
+        k=k, power=radial, angles=angles, angular_power=angular, k_peak=k_peak
+    )
+
+
+def dominant_wavelength(field) -> float:
+    """Dominant wavelength of a pattern.
+
+    The wave number is the power-weighted mean over the modes of the strongest shell of
+    the radial spectrum (the shell and its two neighbours), which resolves it below the
+    bin width. Only wavelengths that fit :data:`MIN_REPEATS` times into the shorter
+    side of the box are considered.
+
+    Args:
+        field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
+            Scalar field on a 2-D periodic Cartesian grid, or a 2-D array (spacing 1)
+
+    Returns:
+        float: 2 pi / k_peak in units of the grid coordinates; inf for a flat field
+    """
+    data, spacing, _ = _field_data(field)
+    k_peak = _peak_shell(_spectrum(data, spacing))[2]
+    return 2 * np.pi / k_peak if k_peak > 0 else np.inf
+
+
+# --- classification -----------------------------------------------------------------
+def _gauss(spec: _Spectrum, sigma: float) -> np.ndarray:
+    """Fourier-space Gaussian kernel of width `sigma` (grid coordinates)."""
+    return np.exp(-0.5 * (sigma * spec.kmag) ** 2)
+
+
+def _smooth(data: np.ndarray, spec: _Spectrum, sigma: float) -> np.ndarray:
+    """Periodic Gaussian smoothing of `data` on the grid of `spec`."""
+    return fft.irfft2(fft.rfft2(data) * _gauss(spec, sigma), s=data.shape)
+
+
+def _stripe_coherence(spec: _Spectrum, shape, wavelength: float) -> float:
+    """Gradient-energy weighted coherence of the structure tensor."""
+    smoothed = spec.transform * _gauss(spec, SMOOTHING * wavelength)
+    gx = fft.irfft2(1j * spec.kx * smoothed, s=shape)
+    gy = fft.irfft2(1j * spec.ky * smoothed, s=shape)
+    sigma = COHERENCE_WINDOW * wavelength
+    jxx = _smooth(gx * gx, spec, sigma)
+    jyy = _smooth(gy * gy, spec, sigma)
+    jxy = _smooth(gx * gy, spec, sigma)
+    energy = np.sum(jxx + jyy)
+    if energy <= 0:
+        return 0.0
+    return float(np.sum(np.hypot(jxx - jyy, 2 * jxy)) / energy)
+
+
+def _extrema(values: np.ndarray, size: tuple[int, int], level: float) -> np.ndarray:
+    """Indices (m, 2) of the local maxima of `values` that exceed `level`."""
+    is_max = (values == ndimage.maximum_filter(values, size=size, mode="wrap")) & (
+        values > level
+    )
+    labels, n = ndimage.label(is_max)
+    if n == 0:
+        return np.empty((0, 2))
+    # plateaus give several equal maxima next to each other: keep one per group
+    return np.array(ndimage.center_of_mass(is_max, labels, np.arange(1, n + 1)))
+
+
+def _bond_order(points: np.ndarray, box: np.ndarray) -> tuple[float, float]:
+    """Mean local bond-orientational orders psi4 and psi6 of a periodic point set.
+
+    For each point the order is |<exp(i n theta)>| over its n nearest neighbours,
+    which is high inside every grain of a polycrystal whatever the grain orientation.
+    """
+    if len(points) < 7:
+        return 0.0, 0.0
+    tree = cKDTree(np.mod(points, box), boxsize=box)
+    _, idx = tree.query(np.mod(points, box), k=7)
+    result = []
+    for n in (4, 6):
+        d = points[idx[:, 1 : n + 1]] - points[:, None, :]
+        d -= box * np.round(d / box)
+        phase = np.exp(1j * n * np.arctan2(d[..., 1], d[..., 0]))
+        result.append(float(np.mean(np.abs(phase.mean(axis=1)))))
+    return result[0], result[1]
+
+
+def _skewness(data: np.ndarray) -> float:
+    """Sample skewness of the values of `data` (0 for constant data)."""
+    dev = data - data.mean()
+    var = np.mean(dev**2)
+    return float(np.mean(dev**3) / var**1.5) if var > 0 else 0.0
+
+
+def _coverage(data: np.ndarray, spec: _Spectrum, wavelength: float) -> float:
+    """Fraction of the area where the amplitude envelope exceeds its half maximum."""
+    envelope = _smooth(np.abs(data - np.median(data)), spec, ENVELOPE_WINDOW * wavelength)
+    return float(np.mean(envelope >= COVERAGE_LEVEL * envelope.max()))
+
+
+def _spots(
+    data: np.ndarray, spec: _Spectrum, spacing: np.ndarray, wavelength: float
+) -> tuple[int, float, float, int]:
+    """Lattice order of the spots and the sign that forms the better lattice.
+
+    Returns:
+        tuple: sign (+1 maxima, -1 minima), psi4, psi6 and number of spots of that sign
+    """
+    smoothed = fft.irfft2(spec.transform * _gauss(spec, SMOOTHING * wavelength), s=data.shape)
+    size = tuple(max(3, int(round(SPOT_NEIGHBOURHOOD * wavelength / h)) | 1) for h in spacing)
+    level = SPOT_LEVEL * smoothed.std()
+    box = np.array(data.shape) * spacing
+    results = {}
+    for sign in (1, -1):
+        points = _extrema(sign * smoothed, size, level) * spacing
+        results[sign] = (*_bond_order(points, box), len(points))
+    order = {s: max(r[0], r[1]) for s, r in results.items()}
+    if min(order.values()) >= ORDER_THRESHOLD:
+        # both extremum sets are lattices (squares): spots are the sharper extrema
+        sign = 1 if _skewness(data) >= 0 else -1
+    else:
+        sign = 1 if order[1] >= order[-1] else -1
+    return (sign, *results[sign])
+
+
+def classify(field) -> PatternClass:
+    """Classify the pattern of a field.
+
+    The decision proceeds in steps. A field whose standard deviation is below
+    :data:`FLAT_AMPLITUDE` times ``max(|mean|, 1)`` is "flat". A pattern covering less
+    than :data:`LOCALIZED_COVERAGE` of the area is "localized". A pattern whose
+    structure tensor is coherent (:data:`STRIPE_COHERENCE`) has one orientation
+    locally and is "stripes". Otherwise the local maxima and minima (spots) are
+    detected; the sign whose spots form the better lattice is taken (the skewness
+    decides when both do, as for squares), and the pattern is "hexagons" if the local
+    six-fold order of these spots reaches :data:`ORDER_THRESHOLD` and exceeds the
+    four-fold order, "squares" if the four-fold order reaches it, and "disordered"
+    otherwise. Orders are computed per spot from its nearest neighbours, so
+    polycrystals are classified by the order inside their grains.
+
+    Args:
+        field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
+            Scalar field on a 2-D periodic Cartesian grid, or a 2-D array (spacing 1)
+
+    Returns:
+        :class:`PatternClass`: the kind of pattern and the numbers behind the verdict
+    """
+    data, spacing, _ = _field_data(field)
+    amplitude = float(np.ptp(data)) / 2
+    if data.std() < FLAT_AMPLITUDE * max(abs(data.mean()), 1.0):
+        return PatternClass("flat", np.inf, amplitude, 0.0, 0.0, 0.0, 0.0, 0)
+
+    spec = _spectrum(data, spacing)
+    k_peak = _peak_shell(spec)[2]
+    wavelength = 2 * np.pi / k_peak
+    coverage = _coverage(data, spec, wavelength)
+    coherence = _stripe_coherence(spec, data.shape, wavelength)
+    sign, psi4, psi6, n_spots = _spots(data, spec, spacing, wavelength)
+
+    kind: PatternKind
+    if coverage < LOCALIZED_COVERAGE:
+        kind = "localized"
+        sign = 1 if _skewness(data) >= 0 else -1
+    elif coherence >= STRIPE_COHERENCE:
+        kind = "stripes"
+    elif psi6 >= ORDER_THRESHOLD and psi6 > psi4:
+        kind = "hexagons"
+    elif psi4 >= ORDER_THRESHOLD:
+        kind = "squares"
+    else:
+        kind = "disordered"
+    if kind in {"stripes", "disordered"}:
+        sign = 0
+    _logger.debug(
+        "classified as %s: wavelength=%.3g coverage=%.3g coherence=%.3g "
+        "psi4=%.3g psi6=%.3g",
+        kind,
+        wavelength,
+        coverage,
+        coherence,
+        psi4,
+        psi6,
+    )
+    return PatternClass(
+        kind, wavelength, amplitude, psi4, psi6, coherence, coverage, sign, n_spots
+    )

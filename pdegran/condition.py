@@ -1,0 +1,55 @@
+"""One collision condition of the layer with the plate."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+from .validation import check_finite_number
+
+
+@dataclass(frozen=True)
+class Condition:
+    """Parameters of one step of the map: how hard and how mobile the collision is.
+
+    Alternating two conditions gives the paper's hexagons (its Fig. 5 caption lists
+    alpha, epsilon, R and D t_d per condition). Fields left at `None` are taken from the
+    :class:`~pdegran.GranularPDE` the condition belongs to.
+    """
+
+    alpha: float
+    """float: transfer strength, acting like the collision velocity (> 0)"""
+    epsilon: float
+    """float: mobility exponent; < 0 mobile (squares), > 0 immobile (stripes)"""
+    radius: float | None = None
+    """float: radius R of the interaction region, in the grid's length units"""
+    diffusion: float | None = None
+    """float: D t_d of the diffusion stage (>= 0)"""
+    c: float | None = None
+    """float: strength of the quadratic term of G(x) = x + c x^2 (>= 0)"""
+
+    def __post_init__(self) -> None:
+        checks = {
+            "alpha": {"minimum": 0.0, "strict": True},
+            "epsilon": {},
+            "radius": {"minimum": 0.0, "strict": True},
+            "diffusion": {"minimum": 0.0},
+            "c": {"minimum": 0.0},
+        }
+        for name, bounds in checks.items():
+            value = getattr(self, name)
+            if value is not None:
+                value = check_finite_number(value, name, **bounds)
+                object.__setattr__(self, name, value)
+
+    def resolve(self, **defaults: float) -> Condition:
+        """This condition with its unset fields taken from `defaults`."""
+        missing = {
+            name: value for name, value in defaults.items() if getattr(self, name) is None
+        }
+        return dataclasses.replace(self, **missing)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as JSON-native values."""
+        return dataclasses.asdict(self)

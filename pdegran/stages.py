@@ -1,0 +1,223 @@
+"""The two stages of the map: grain transfer within a disc, then exact diffusion.
+
+:class:`TransferStage` and :class:`DiffusionStage` hold what one grid and one condition
+need (disc offsets, work arrays, compiled kernel, Fourier factor), so the solver's loop
+only calls them. The functions :func:`transfer`, :func:`diffuse` and
+:func:`case2_fraction` apply them once to a plain periodic 2-D array.
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import TYPE_CHECKING
+
+import numpy as np
+from scipy import fft
+
+from ._transfer_kernel import transfer_kernel
+from .condition import Condition
+from .disc import disc_offsets, disc_reach
+from .functions import check_functions, paper_mobility, paper_slope
+from .validation import check_density, check_disc, check_finite_number
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+_logger = logging.getLogger(__name__)
+
+
+class TransferStage:
+    """The first stage for one condition on one grid, ready to run.
+
+    Mass moves from each site r to the sites r' of its disc with lower density; the
+    demand of r' is :math:`\\delta = \\alpha / S(N)\\, G(\\sigma(r) - \\sigma(r'))\\,
+    M_\\varepsilon(S(N_<)/S(N))`. If the total demand :math:`\\Sigma(r)` does not exceed
+    :math:`\\sigma(r)` every demand is met (Case 1), otherwise all of :math:`\\sigma(r)`
+    leaves in proportion to the demands (Case 2). All outflows use the same state.
+    """
+
+    def __init__(
+        self,
+        shape: tuple[int, int],
+        dx: float,
+        condition: Condition,
+        *,
+        slope: Callable = paper_slope,
+        mobility: Callable = paper_mobility,
+    ):
+        """
+        Args:
+            shape (tuple): Number of grid points (ny, nx)
+            dx (float): Grid spacing (the same on both axes)
+            condition (:class:`~pdegran.Condition`): Resolved condition (radius and c
+                set)
+            slope (callable): Slope function ``slope(x, c)``
+            mobility (callable): Mobility function ``mobility(status, epsilon)``
+        """
+        check_disc(condition.radius, dx, shape)
+        self.offsets = disc_offsets(condition.radius, dx)
+        check_functions(
+            slope,
+            mobility,
+            c=condition.c,
+            epsilon=condition.epsilon,
+            disc_size=self.disc_size,
+        )
+        self.condition = condition
+        self.shape = tuple(shape)
+        self.pad = disc_reach(condition.radius, dx)
+        padded_shape = (shape[0] + 2 * self.pad, shape[1] + 2 * self.pad)
+        self._padded = np.empty(padded_shape)
+        self._weight = np.empty(padded_shape)
+        self._kernel = transfer_kernel(slope, mobility)
+
+    @property
+    def disc_size(self) -> int:
+        """int: number K of lattice points in the interaction region"""
+        return len(self.offsets[0])
+
+    def __call__(self, density: np.ndarray, out: np.ndarray | None = None) -> int:
+        """Apply the transfer to `density` (which may be `out` itself).
+
+        Args:
+            density (:class:`~numpy.ndarray`): The density sigma_n
+            out (:class:`~numpy.ndarray`, optional): Where to write the result;
+                `density` is updated in place if omitted
+
+        Returns:
+            int: the number of sites in Case 2
+        """
+        if out is None:
+            out = density
+        cond = self.condition
+        return int(
+            self._kernel(
+                density, self._padded, self._weight, *self.offsets, self.pad,
+                cond.alpha, cond.epsilon, cond.c, out,
+            )
+        )  # fmt: skip
+
+
+class DiffusionStage:
+    """Exact spectral solution of the diffusion equation over one step.
+
+    Multiplies the Fourier transform by :math:`\\exp(-D t_d k^2)` (the paper's Eq. 3),
+    which conserves the mean and keeps every step's accuracy at round-off.
+    """
+
+    def __init__(self, shape: tuple[int, int], dx: float, diffusion: float):
+        """
+        Args:
+            shape (tuple): Number of grid points (ny, nx)
+            dx (float): Grid spacing
+            diffusion (float): The product D t_d (>= 0)
+        """
+        self.shape = tuple(shape)
+        self.diffusion = diffusion
+        ky = 2 * np.pi * fft.fftfreq(shape[0], dx)
+        kx = 2 * np.pi * fft.rfftfreq(shape[1], dx)
+        self._factor = np.exp(-diffusion * (ky[:, None] ** 2 + kx[None, :] ** 2))
+
+    def __call__(self, density: np.ndarray) -> None:
+        """Diffuse `density` in place."""
+        if self.diffusion > 0:
+            spectrum = fft.rfft2(density)
+            spectrum *= self._factor
+            density[...] = fft.irfft2(spectrum, s=self.shape)
+
+
+def _condition(alpha: float, epsilon: float, radius: float, c: float) -> Condition:
+    """A resolved condition from the functional API's arguments."""
+    return Condition(alpha=alpha, epsilon=epsilon, radius=radius, c=c)
+
+
+def transfer(
+    density: np.ndarray,
+    *,
+    alpha: float,
+    epsilon: float,
+    radius: float,
+    c: float = 0.7,
+    dx: float = 1.0,
+    slope: Callable = paper_slope,
+    mobility: Callable = paper_mobility,
+) -> np.ndarray:
+    """The density after the first stage (grain transfer) on a periodic grid.
+
+    Args:
+        density (:class:`~numpy.ndarray`): Periodic 2-D density sigma_n
+        alpha (float): Transfer strength (> 0)
+        epsilon (float): Mobility exponent
+        radius (float): Radius R of the interaction region (in units of dx)
+        c (float): Parameter of the slope function G(x) = x + c x^2
+        dx (float): Grid spacing
+        slope (callable): Slope function ``slope(x, c)``
+        mobility (callable): Mobility function ``mobility(status, epsilon)``
+
+    Returns:
+        :class:`~numpy.ndarray`: the density sigma'_{n+1}
+    """
+    data = check_density(density)
+    dx = check_finite_number(dx, "dx", minimum=0, strict=True)
+    stage = TransferStage(
+        data.shape, dx, _condition(alpha, epsilon, radius, c),
+        slope=slope, mobility=mobility,
+    )  # fmt: skip
+    out = np.empty_like(data)
+    stage(np.ascontiguousarray(data), out)
+    return out
+
+
+def diffuse(density: np.ndarray, *, diffusion: float, dx: float = 1.0) -> np.ndarray:
+    """The density after the second stage (exact diffusion) on a periodic grid.
+
+    Args:
+        density (:class:`~numpy.ndarray`): Periodic 2-D density
+        diffusion (float): The product D t_d (>= 0)
+        dx (float): Grid spacing
+
+    Returns:
+        :class:`~numpy.ndarray`: the diffused density
+    """
+    data = check_density(density).copy()
+    dx = check_finite_number(dx, "dx", minimum=0, strict=True)
+    diffusion = check_finite_number(diffusion, "diffusion", minimum=0)
+    DiffusionStage(data.shape, dx, diffusion)(data)
+    return data
+
+
+def case2_fraction(
+    density: np.ndarray,
+    *,
+    alpha: float,
+    epsilon: float,
+    radius: float,
+    c: float = 0.7,
+    dx: float = 1.0,
+    slope: Callable = paper_slope,
+    mobility: Callable = paper_mobility,
+) -> float:
+    """Fraction of sites whose grains all leave (Case 2) in the next transfer.
+
+    The paper finds more than 85% for squares and less than 80% for stripes.
+
+    Args:
+        density (:class:`~numpy.ndarray`): Periodic 2-D density sigma_n
+        alpha (float): Transfer strength (> 0)
+        epsilon (float): Mobility exponent
+        radius (float): Radius R of the interaction region (in units of dx)
+        c (float): Parameter of the slope function
+        dx (float): Grid spacing
+        slope (callable): Slope function ``slope(x, c)``
+        mobility (callable): Mobility function ``mobility(status, epsilon)``
+
+    Returns:
+        float: the fraction in [0, 1]
+    """
+    data = check_density(density)
+    dx = check_finite_number(dx, "dx", minimum=0, strict=True)
+    stage = TransferStage(
+        data.shape, dx, _condition(alpha, epsilon, radius, c),
+        slope=slope, mobility=mobility,
+    )  # fmt: skip
+    return stage(np.ascontiguousarray(data), np.empty_like(data)) / data.size

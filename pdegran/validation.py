@@ -1,0 +1,111 @@
+"""Checks at the boundary of the library: bad input gets a clear `ValueError`."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pde import CartesianGrid
+
+NEGATIVE_RTOL = 1e-12
+"""float: how far below zero a density may lie, relative to the largest density. The
+spectral diffusion leaves round-off of this size where all grains left a site."""
+
+
+def check_finite_number(value: float, name: str, *, minimum: float | None = None,
+                        strict: bool = False) -> float:
+    """Return `value` as a float after checking that it is finite and in range.
+
+    Args:
+        value (float): The number to check
+        name (str): Its name, for the error message
+        minimum (float, optional): Lower bound
+        strict (bool): Whether the bound itself is excluded
+
+    Returns:
+        float: the value
+    """
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        msg = f"{name} must be a number, not {value!r}"
+        raise ValueError(msg) from None
+    if not math.isfinite(number):
+        msg = f"{name} must be finite, not {value!r}"
+        raise ValueError(msg)
+    if minimum is not None and (number < minimum or (strict and number == minimum)):
+        relation = ">" if strict else ">="
+        msg = f"{name} must be {relation} {minimum}, not {value!r}"
+        raise ValueError(msg)
+    return number
+
+
+def check_grid(grid) -> float:
+    """Check that the map can run on `grid` and return its spacing.
+
+    Args:
+        grid (:class:`~pde.grids.CartesianGrid`): The grid of the density field
+
+    Returns:
+        float: the grid spacing dx (= dy)
+    """
+    if not isinstance(grid, CartesianGrid) or grid.dim != 2:
+        msg = f"The granular map needs a 2-D CartesianGrid, not {grid!r}"
+        raise ValueError(msg)
+    if not all(grid.periodic):
+        msg = f"The granular map needs a grid periodic on both axes, not {grid!r}"
+        raise ValueError(msg)
+    dx, dy = grid.discretization
+    if not math.isclose(dx, dy, rel_tol=1e-12):
+        msg = f"The grid spacing must be the same on both axes, not dx={dx}, dy={dy}"
+        raise ValueError(msg)
+    return float(dx)
+
+
+def check_density(data: np.ndarray) -> np.ndarray:
+    """Check that `data` is a finite, non-negative 2-D density and return it.
+
+    Densities may lie below zero by round-off (:data:`NEGATIVE_RTOL` of the maximum),
+    as the spectral diffusion leaves them.
+
+    Args:
+        data (:class:`~numpy.ndarray`): The density values
+
+    Returns:
+        :class:`~numpy.ndarray`: the data as a float array
+    """
+    data = np.asarray(data, dtype=float)
+    if data.ndim != 2:
+        msg = f"The density must be a 2-D array, not of shape {data.shape}"
+        raise ValueError(msg)
+    if not np.all(np.isfinite(data)):
+        msg = "The density contains non-finite values (nan or inf)"
+        raise ValueError(msg)
+    lowest, highest = data.min(), data.max()
+    if lowest < -NEGATIVE_RTOL * max(highest, 0.0):
+        msg = (
+            f"The density must not be negative (beyond round-off), but its minimum is "
+            f"{lowest:g} for a maximum of {highest:g}"
+        )
+        raise ValueError(msg)
+    return data
+
+
+def check_disc(radius: float, dx: float, shape: tuple[int, ...]) -> None:
+    """Check that the interaction disc of `radius` fits a periodic grid.
+
+    Args:
+        radius (float): Radius R of the interaction region
+        dx (float): Grid spacing
+        shape (tuple): Number of grid points along each axis
+    """
+    if radius < dx:
+        msg = f"The radius R={radius} must be at least the grid spacing dx={dx}"
+        raise ValueError(msg)
+    shortest = min(shape) * dx
+    if 2 * radius >= shortest:
+        msg = (
+            f"The disc of radius R={radius} does not fit the grid: 2R must be smaller "
+            f"than its shorter side ({shortest})"
+        )
+        raise ValueError(msg)
