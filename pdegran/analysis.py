@@ -67,7 +67,7 @@ COHERENCE_WINDOW = 1 / 2
 averaged. Half a wavelength averages over a whole unit cell: the residual modulation of
 the tensor at the wave number 2k of a stripe or sqrt(2) k of squares is below 1e-4."""
 
-ENVELOPE_WINDOW = 1 / 2
+ENVELOPE_WINDOW = 1.0
 """float: Width of the Gaussian (in wavelengths) that turns the local deviation from the
 background into an amplitude envelope. Like :data:`COHERENCE_WINDOW` it averages over a
 unit cell (residual modulation below 1 %) and still resolves patches a few wavelengths
@@ -562,3 +562,186 @@ def classify(field) -> PatternClass:
     return PatternClass(
         kind, wavelength, amplitude, psi4, psi6, coherence, coverage, sign, n_spots
     )
+
+
+# --- oscillons ----------------------------------------------------------------------
+def _periodic_labels(mask: np.ndarray) -> tuple[np.ndarray, int]:
+    """Label connected regions of `mask`, joining regions across periodic edges.
+
+    Returns:
+        tuple: labels (-1 outside the mask, 0..n-1 inside) and the number n of regions
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    labels, n = ndimage.label(mask)
+    if n == 0:
+        return labels - 1, 0
+    pairs = [
+        np.stack([labels[0, :], labels[-1, :]]),
+        np.stack([labels[:, 0], labels[:, -1]]),
+    ]
+    edges = np.concatenate(pairs, axis=1)
+    edges = edges[:, (edges[0] > 0) & (edges[1] > 0)] - 1
+    graph = coo_matrix((np.ones(edges.shape[1]), (edges[0], edges[1])), shape=(n, n))
+    n_merged, mapping = connected_components(graph, directed=False)
+    merged = np.where(labels > 0, mapping[labels - 1], -1)
+    return merged, n_merged
+
+
+def _regions(
+    dev: np.ndarray, mask: np.ndarray, spacing: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Deviation-weighted centres (cell indices) and equivalent radii of regions."""
+    labels, n = _periodic_labels(mask)
+    if n == 0:
+        return np.empty((0, 2)), np.empty(0)
+    idx = np.nonzero(mask)
+    lab = labels[idx]
+    weight = np.abs(dev[idx])
+    _, first = np.unique(lab, return_index=True)  # reference cell of each region
+    centres = np.empty((n, 2))
+    for axis, size in enumerate(mask.shape):
+        # unwrap every cell relative to the reference cell of its region
+        d = idx[axis] - idx[axis][first][lab]
+        d = (d + size // 2) % size - size // 2
+        mean = np.bincount(lab, weight * d, n) / np.bincount(lab, weight, n)
+        centres[:, axis] = np.mod(idx[axis][first] + mean, size)
+    area = np.bincount(lab, minlength=n) * np.prod(spacing)
+    return centres, np.sqrt(area / np.pi)
+
+
+def find_oscillons(
+    field, *, level: float = OSCILLON_LEVEL, floor: float | None = None
+) -> Oscillons:
+    """Find localized excitations on a flat background.
+
+    The background is the median of the field. Connected regions (joined across the
+    periodic edges) where the deviation from the background exceeds ``level`` times
+    the largest deviation, and at least `floor`, are excitations; the phase is +1 for
+    regions above the background and -1 for those below, the position is the
+    deviation-weighted centre of the region.
+
+    Args:
+        field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
+            Scalar field on a 2-D periodic Cartesian grid, or a 2-D array (spacing 1)
+        level (float):
+            Detection level relative to the largest deviation from the background
+        floor (float, optional):
+            Smallest absolute deviation that counts. The default is the flatness
+            threshold :data:`FLAT_AMPLITUDE` times ``max(|median|, 1)``, so a field
+            that :func:`classify` calls flat has no excitations.
+
+    Returns:
+        :class:`Oscillons`: positions (grid coordinates), phases and sizes
+    """
+    if not 0 < level < 1:
+        msg = f"level must lie in (0, 1), got {level}"
+        raise ValueError(msg)
+    data, spacing, origin = _field_data(field)
+    background = float(np.median(data))
+    if floor is None:
+        floor = FLAT_AMPLITUDE * max(abs(background), 1.0)
+    dev = data - background
+    threshold = max(level * float(np.abs(dev).max()), floor)
+    centres, radii, phases = [], [], []
+    for phase in (1, -1):
+        c, r = _regions(dev, phase * dev >= threshold, spacing)
+        centres.append(c)
+        radii.append(r)
+        phases.append(np.full(len(r), phase, dtype=int))
+    box = np.array(data.shape) * spacing
+    positions = origin + np.concatenate(centres) * spacing
+    _logger.debug("found %d excitations above %g", len(positions), threshold)
+    return Oscillons(
+        positions=positions,
+        phases=np.concatenate(phases),
+        radii=np.concatenate(radii),
+        box=box,
+    )
+
+
+LENGTH_TOLERANCE = 0.3
+"""float: Relative tolerance when bonds of an oscillon structure must have equal
+lengths (the three arms of a tetramer)."""
+
+
+def _is_connected(bonded: np.ndarray) -> bool:
+    """Whether the bond graph given by a boolean adjacency matrix is connected."""
+    from scipy.sparse.csgraph import connected_components
+
+    return connected_components(bonded, directed=False)[0] == 1
+
+
+def _is_tetramer(sep: np.ndarray, dist: np.ndarray) -> bool:
+    """Whether one of four points is surrounded by the others at 120 degrees."""
+    for centre in range(4):
+        arms = [j for j in range(4) if j != centre]
+        lengths = dist[centre, arms]
+        if lengths.max() > (1 + LENGTH_TOLERANCE) * lengths.min():
+            continue
+        theta = np.sort(np.arctan2(sep[centre, arms, 1], sep[centre, arms, 0]))
+        gaps = np.diff(np.r_[theta, theta[0] + 2 * np.pi])
+        if np.all(np.abs(gaps - 2 * np.pi / 3) <= ANGLE_TOLERANCE):
+            return True
+    return False
+
+
+def _is_chain(sep: np.ndarray, dist: np.ndarray, phases: np.ndarray) -> bool:
+    """Whether points lie on a line with alternating phases along it."""
+    points = sep[0]  # positions relative to the first point, unwrapped
+    centred = points - points.mean(axis=0)
+    _, sv, vt = np.linalg.svd(centred, full_matrices=False)
+    if sv[1] > np.tan(ANGLE_TOLERANCE) * sv[0]:
+        return False
+    order = np.argsort(centred @ vt[0])
+    return bool(np.all(phases[order][1:] != phases[order][:-1]))
+
+
+# --- temporal period ----------------------------------------------------------------
+def period(states: Sequence, *, rtol: float = 0.1) -> int | None:
+    """Temporal period of a sequence of consecutive states.
+
+    With states :math:`s_0, \\dots, s_{m-1}` at consecutive steps and
+    :math:`\\Delta_p(n) = \\max|s_{n+p} - s_n|`, the period is the smallest
+    :math:`p \\in \\{1, 2, 4\\}` for which
+    :math:`\\max_n \\Delta_p(n) \\le \\mathrm{rtol} \\max_n \\Delta_1(n)`, both maxima
+    taken over the last window :math:`n = m-2p, \\dots, m-1-p` (p comparisons, one per
+    phase of the cycle; fewer if the sequence is shorter). Since :math:`\\Delta_1`
+    cannot be small against itself, p = 1 is returned when the sequence is static: the
+    change per step is below :data:`STATIC_ATOL` times the largest magnitude.
+
+    Args:
+        states (sequence of :class:`~pde.fields.ScalarField` or arrays):
+            At least two states at consecutive steps
+        rtol (float):
+            Largest change over one period relative to the change per step
+
+    Returns:
+        int or None: 1, 2 or 4, or None if no such period fits
+    """
+    data = [np.asarray(getattr(s, "data", s), dtype=float) for s in states]
+    if len(data) < 2:
+        msg = f"Need at least two states, got {len(data)}"
+        raise ValueError(msg)
+    if any(d.shape != data[0].shape for d in data):
+        msg = "All states must have the same shape"
+        raise ValueError(msg)
+    if not all(np.all(np.isfinite(d)) for d in data):
+        msg = "States contain non-finite values"
+        raise ValueError(msg)
+    m = len(data)
+    scale = max(float(np.abs(d).max()) for d in data[-2:])
+
+    def change(p: int, window: range) -> float:
+        return max(float(np.abs(data[n + p] - data[n]).max()) for n in window)
+
+    if change(1, range(m - 2, m - 1)) <= STATIC_ATOL * scale:
+        return 1
+    for p in (2, 4):
+        if m < p + 1:
+            break
+        window = range(max(m - 2 * p, 0), m - p)
+        if change(p, window) <= rtol * change(1, window):
+            return p
+    return None

@@ -1,0 +1,18 @@
+"""First simulation: f/2 squares from a flat layer (the paper's Fig. 2a).
+
+Runs the map at alpha = 3, epsilon = -3 on the paper's 128 x 128 grid for 100
+collisions (about a second) and writes the shadowgraph to ``squares.png``.
+"""
+
+import pde
+
+import pdegran
+
+grid = pde.CartesianGrid([[0, 128], [0, 128]], [128, 128], periodic=True)
+state = pdegran.initial_state(grid, mean=10, noise=1e-3, seed=0)
+eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=6, diffusion=3.65, c=0.7)
+
+result = eq.solve(state, t_range=100, tracker=["progress"])
+result.plot(title="squares, alpha=3, epsilon=-3, t=100", cmap="gray",
+            filename="squares.png", action="close")  # fmt: skip
+print("wrote squares.png")

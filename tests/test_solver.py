@@ -1,0 +1,180 @@
+"""The map solver with py-pde's controller, trackers and storages."""
+
+from __future__ import annotations
+
+import json
+
+import numba as nb
+import numpy as np
+import pde
+import pytest
+
+import pdegran
+
+HEXAGONS = [
+    pdegran.Condition(alpha=5, epsilon=-3),
+    pdegran.Condition(alpha=5, epsilon=3),
+]
+
+
+@pytest.fixture
+def state():
+    """A noisy flat layer on a small grid (patterns form within ~30 steps)."""
+    grid = pde.CartesianGrid([[0, 48], [0, 48]], 48, periodic=True)
+    return pdegran.initial_state(grid, mean=10, noise=1e-3, seed=3)
+
+
+def test_solver_is_registered_with_py_pde():
+    """Importing pdegran makes solver='granular' known to py-pde."""
+    assert pde.solvers.registered_solvers()["granular"] is pdegran.GranularMapSolver
+
+
+def test_solve_equals_manual_stages(state):
+    """eq.solve applies transfer then diffusion, once per unit of time."""
+    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=4, diffusion=2.0)
+    result = eq.solve(state, t_range=3, tracker=None)
+    data = state.data
+    for _ in range(3):
+        data = pdegran.transfer(data, alpha=3, epsilon=-3, radius=4)
+        data = pdegran.diffuse(data, diffusion=2.0)
+    np.testing.assert_allclose(result.data, data, rtol=1e-13)
+
+
+def test_condition_cycle_uses_absolute_step(state):
+    """Continuing from t0 = 1 starts with conditions[1], as an unbroken run does."""
+    eq = pdegran.GranularPDE(conditions=HEXAGONS, radius=4)
+    full = eq.solve(state, t_range=6, tracker=None)
+    half = eq.solve(state, t_range=1, tracker=None)
+    rest = eq.solve(half, t_range=(1, 6), tracker=None)
+    np.testing.assert_array_equal(rest.data, full.data)
+    restarted = eq.solve(half, t_range=5, tracker=None)  # t from 0: wrong phase
+    assert not np.allclose(restarted.data, full.data)
+
+
+def test_plain_controller_and_solver_info(state):
+    """pde.Controller works with the solver; info records steps and Case 2."""
+    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=4)
+    solver = pdegran.GranularMapSolver(eq)
+    controller = pde.Controller(solver, t_range=20, tracker=None)
+    result = controller.run(state)
+    assert solver.info["steps"] == 20
+    assert solver.info["model"] == eq.parameters
+    expected = pdegran.case2_fraction(
+        eq.solve(state, t_range=19, tracker=None).data, alpha=3, epsilon=-3, radius=4
+    )
+    assert solver.info["case2_fraction"] == pytest.approx(expected)
+    assert result.data.sum() == pytest.approx(state.data.sum(), rel=1e-13)
+
+
+def test_memory_storage_data_tracker_and_progress(state):
+    """Storages and trackers see each requested step."""
+    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=4)
+    storage = pde.MemoryStorage()
+    data = pde.DataTracker(lambda s: s.data.max(), interrupts=1)
+    eq.solve(state, t_range=20, tracker=["progress", storage.tracker(5), data])
+    assert storage.times == pytest.approx([0, 5, 10, 15, 20])
+    assert len(data.times) == 21
+    assert data.data[-1] > data.data[0] + 1  # a pattern grew
+
+
+@pytest.mark.parametrize(
+    "interrupts",
+    [3, [0, 2, 7, 19], "0:00:01", pde.LogarithmicInterrupts(1, 2)],
+)
+def test_interrupts_of_every_kind(state, interrupts):
+    """Constant, fixed, real-time and logarithmic interrupts land on whole steps."""
+    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=4)
+    storage = pde.MemoryStorage()
+    eq.solve(state, t_range=20, tracker=storage.tracker(interrupts))
+    assert len(storage) >= 1
+    assert all(float(t).is_integer() for t in storage.times)
+
+
+def test_steady_state_stops_on_period_two(state):
+    """With interrupts=2 the steady-state tracker compares states two steps apart."""
+    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=4)
+    _, info = eq.solve(
+        state,
+        t_range=2000,
+        tracker=pde.SteadyStateTracker(interrupts=2, atol=0, rtol=0.05),
+        ret_info=True,
+    )
+    assert info["controller"]["stop_reason"] == "Reached stationary state"
+    assert info["controller"]["t_final"] < 2000
+
+
+def test_plot_tracker_writes_file(state, tmp_path):
+    """PlotTracker can write images of the density."""
+    path = tmp_path / "density.png"
+    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=4)
+    tracker = pde.PlotTracker(interrupts=5, output_file=path, show=False)
+    eq.solve(state, t_range=10, tracker=tracker)
+    assert path.stat().st_size > 1000
+
+
+def test_file_storage_round_trip_with_parameters(state, tmp_path):
+    """An HDF5 file keeps every frame and says which model produced it."""
+    path = tmp_path / "run.h5"
+    eq = pdegran.GranularPDE(conditions=HEXAGONS, radius=4)
+    storage = pde.FileStorage(path)
+    result = eq.solve(state, t_range=10, tracker=storage.tracker(2))
+    reread = pde.FileStorage(path, write_mode="read_only")
+    assert reread.times == pytest.approx([0, 2, 4, 6, 8, 10])
+    np.testing.assert_array_equal(reread[-1].data, result.data)
+    model = reread.info["solver"]["model"]
+    assert model == json.loads(json.dumps(eq.parameters))
+    assert model["conditions"][1]["epsilon"] == 3.0
+
+
+def test_continue_from_file_storage(state, tmp_path):
+    """A run continued from a file's last frame equals the uninterrupted run."""
+    eq = pdegran.GranularPDE(conditions=HEXAGONS, radius=4)
+    full = eq.solve(state, t_range=25, tracker=None)
+    path = tmp_path / "part.h5"
+    eq.solve(state, t_range=13, tracker=pde.FileStorage(path).tracker(4))
+    stored = pde.FileStorage(path, write_mode="read_only")
+    t_last = stored.times[-1]  # 12: the cycle phase must come from the time
+    rest = eq.solve(stored[-1], t_range=(t_last, 25), tracker=None)
+    np.testing.assert_array_equal(rest.data, full.data)
+
+
+def test_same_seed_same_result_whatever_the_threads(state):
+    """Runs are deterministic, bit for bit, with 1 or all numba threads."""
+    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=4)
+    threads = nb.get_num_threads()
+    try:
+        nb.set_num_threads(1)
+        serial = eq.solve(state, t_range=30, tracker=None)
+    finally:
+        nb.set_num_threads(threads)
+    parallel = eq.solve(state, t_range=30, tracker=None)
+    np.testing.assert_array_equal(serial.data, parallel.data)
+
+
+def test_mass_conserved_over_ten_thousand_steps():
+    """Relative mass drift stays at round-off (<= 1e-12) over 10^4 steps."""
+    grid = pde.CartesianGrid([[0, 24], [0, 24]], 24, periodic=True)
+    state = pdegran.initial_state(grid, seed=5)
+    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=3, diffusion=1.0)
+    storage = pde.MemoryStorage()
+    eq.solve(state, t_range=10_000, tracker=storage.tracker(1000))
+    mass0 = state.data.sum()
+    drift = max(abs(frame.data.sum() - mass0) / mass0 for frame in storage)
+    assert drift <= 1e-12
+    final = storage[-1].data
+    assert final.std() > 1  # a pattern, so grains really moved
+    assert final.min() >= -1e-12 * final.max()
+
+
+def test_non_finite_state_stops_with_step(state):
+    """A slope function that fails for some differences stops the run clearly."""
+
+    def fragile_slope(x, c):
+        # nan for 12 < x < 13 only, which the up-front probe misses
+        return x + c * x * x + 0.0 * np.sqrt((x - 12.0) * (x - 13.0))
+
+    data = np.full(state.grid.shape, 10.0)
+    data[::2, ::2] = 22.5
+    eq = pdegran.GranularPDE(alpha=1, epsilon=0, radius=3, slope=fragile_slope)
+    with pytest.raises(FloatingPointError, match=r"step n=0 -> 1"):
+        eq.solve(pde.ScalarField(state.grid, data), t_range=3, tracker=None)
