@@ -433,7 +433,11 @@ def _stripe_coherence(spec: _Spectrum, shape, wavelength: float) -> float:
 
 
 def _extrema(values: np.ndarray, size: tuple[int, int], level: float) -> np.ndarray:
-    """Indices (m, 2) of the local maxima of `values` that exceed `level`."""
+    """Positions (m, 2), in cell units, of the local maxima of `values` above `level`.
+
+    Each maximum is refined to sub-cell accuracy by a parabola through it and its two
+    neighbours along each axis, so that bond angles are not quantised by the grid.
+    """
     is_max = (values == ndimage.maximum_filter(values, size=size, mode="wrap")) & (
         values > level
     )
@@ -441,7 +445,21 @@ def _extrema(values: np.ndarray, size: tuple[int, int], level: float) -> np.ndar
     if n == 0:
         return np.empty((0, 2))
     # plateaus give several equal maxima next to each other: keep one per group
-    return np.array(ndimage.center_of_mass(is_max, labels, np.arange(1, n + 1)))
+    _, first = np.unique(labels.ravel(), return_index=True)
+    cells = np.array(np.unravel_index(first[1:], values.shape))
+    positions = cells.astype(float)
+    centre = values[cells[0], cells[1]]
+    for axis, length in enumerate(values.shape):
+        shift = np.zeros((2, 1), dtype=int)
+        shift[axis] = 1
+        up = (cells + shift) % np.array(values.shape)[:, None]
+        down = (cells - shift) % np.array(values.shape)[:, None]
+        v_up, v_down = values[up[0], up[1]], values[down[0], down[1]]
+        curvature = v_up + v_down - 2 * centre
+        safe = np.where(curvature < 0, curvature, -1.0)
+        offset = np.where(curvature < 0, (v_down - v_up) / (2 * safe), 0.0)
+        positions[axis] = np.mod(positions[axis] + np.clip(offset, -0.5, 0.5), length)
+    return positions.T
 
 
 def _bond_order(points: np.ndarray, box: np.ndarray) -> tuple[float, float]:

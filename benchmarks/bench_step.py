@@ -1,0 +1,124 @@
+"""Cost of one step of the granular map: first stage, second stage, full solver step.
+
+Prints, for grids 64^2..512^2 and R = 3, 6, 12, the warm median time per step of the
+first stage (compilation excluded, reported separately), its throughput in pair-visits
+per second (one pair-visit = one site-neighbour pair in one pass; the kernel makes two
+passes, so a step visits 2 N K pairs), the time per pair-visit (constant when the cost
+grows as N K), the ratio of a full `eq.solve` step (both stages, no trackers) to the
+first stage alone, and the work memory of the stage in units of the grid's size. At
+128^2, R = 6 it also times the readable NumPy implementation (np.roll over the disc
+offsets) and prints the ratio. The machine is shared: trust ratios, not absolute times.
+
+Run: ``python benchmarks/bench_step.py [--sizes 64 128] [--radii 6] [--repeats 15]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+import pde
+
+import pdegran
+from pdegran._transfer_numpy import transfer_numpy
+from pdegran.condition import Condition
+from pdegran.stages import DiffusionStage, TransferStage
+
+
+def median_time(func, repeats: int, number: int = 1) -> float:
+    """Median over `repeats` of the mean time of `number` calls of `func`."""
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(number):
+            func()
+        times.append((time.perf_counter() - start) / number)
+    return statistics.median(times)
+
+
+def patterned_density(size: int) -> np.ndarray:
+    """A saturated squares pattern, so the timings see realistic branches."""
+    grid = pde.CartesianGrid([[0, size], [0, size]], size, periodic=True)
+    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=6)
+    state = eq.solve(pdegran.initial_state(grid, seed=0), t_range=60, tracker=None)
+    return state.data
+
+
+def measure(size: int, radius: float, repeats: int) -> dict:
+    """Time the stages and a full solver step for one grid and radius."""
+    density = patterned_density(size)
+    cond = Condition(alpha=3, epsilon=-3, radius=radius, c=0.7, diffusion=3.65)
+    transfer = TransferStage(density.shape, 1.0, cond)
+    diffusion = DiffusionStage(density.shape, 1.0, 3.65)
+    out = np.empty_like(density)
+    number = max(1, 2_000_000 // (size * size * transfer.disc_size))
+    transfer(density, out)  # warm-up: starts numba's thread pool
+
+    first = median_time(lambda: transfer(density, out), repeats, number)
+    second = median_time(lambda: diffusion(out), repeats, number)
+    grid = pde.CartesianGrid([[0, size], [0, size]], size, periodic=True)
+    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=radius)
+    state = pde.ScalarField(grid, density)
+    steps = 20 * number
+    eq.solve(state, t_range=1, tracker=None)  # warm-up of the solver's set-up
+    full = median_time(lambda: eq.solve(state, t_range=steps, tracker=None),
+                       max(3, repeats // 3)) / steps  # fmt: skip
+    pair_visits = 2 * density.size * transfer.disc_size
+    work = transfer._padded.nbytes + transfer._weight.nbytes
+    return {
+        "size": size,
+        "radius": radius,
+        "K": transfer.disc_size,
+        "first": first,
+        "second": second,
+        "full": full,
+        "throughput": pair_visits / first,
+        "ns_per_pair": first / pair_visits * 1e9,
+        "work_arrays": work / density.nbytes,
+    }
+
+
+def main() -> None:
+    """Print the table and the ratios."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[64, 128, 256, 512])
+    parser.add_argument("--radii", type=float, nargs="+", default=[3, 6, 12])
+    parser.add_argument("--repeats", type=int, default=15)
+    args = parser.parse_args()
+
+    start = time.perf_counter()
+    pdegran.transfer(np.random.default_rng(0).uniform(9, 11, (64, 64)), alpha=3,
+                     epsilon=-3, radius=6)  # fmt: skip
+    print(f"first call (compilation or loading the numba cache): "
+          f"{time.perf_counter() - start:.2f} s")  # fmt: skip
+
+    header = (f"{'grid':>8} {'R':>4} {'K':>4} {'stage 1':>10} {'stage 2':>10} "
+              f"{'full step':>10} {'full/st1':>8} {'pairs/s':>9} {'ns/pair':>8} "
+              f"{'work/grid':>9}")  # fmt: skip
+    print(header)
+    for size in args.sizes:
+        for radius in args.radii:
+            if 2 * radius >= size:
+                continue
+            r = measure(size, radius, args.repeats)
+            print(f"{size:>5}^2 {radius:>4g} {r['K']:>4} {r['first'] * 1e3:>8.3f}ms "
+                  f"{r['second'] * 1e3:>8.3f}ms {r['full'] * 1e3:>8.3f}ms "
+                  f"{r['full'] / r['first']:>8.2f} {r['throughput']:>9.2e} "
+                  f"{r['ns_per_pair']:>8.3f} {r['work_arrays']:>9.2f}")  # fmt: skip
+
+    density = patterned_density(128)
+    params = {"alpha": 3, "epsilon": -3, "radius": 6}
+    cond = Condition(c=0.7, **params)
+    stage, out = TransferStage(density.shape, 1.0, cond), np.empty_like(density)
+    compiled = median_time(lambda: stage(density, out), args.repeats, 20)
+    numpy = median_time(lambda: transfer_numpy(density, **params), 5)
+    print(
+        f"128^2, R=6: NumPy np.roll implementation {numpy * 1e3:.1f} ms, compiled "
+        f"{compiled * 1e3:.3f} ms: compiled is {numpy / compiled:.1f}x faster"
+    )
+
+
+if __name__ == "__main__":
+    main()
