@@ -2,12 +2,14 @@
 
 The model of Ko, Jeong and Moon maps the density of a granular layer from one
 layer-plate collision to the next: a nonlocal, mass-conserving grain transfer within a
-disc, then diffusion. Importing the package registers its solver (``"granular"``) with
-py-pde.
+disc, then diffusion. Importing the package registers its solver (``"granular"``) and
+its trackers (``"phases"``, ``"mass"``, ``"pattern"``, ``"periodic_state"``,
+``"mobility"``) with py-pde.
 """
 
 from __future__ import annotations
 
+from . import analysis, trackers
 from .condition import Condition
 from .functions import paper_mobility, paper_slope
 from .initial import initial_state
@@ -21,10 +23,12 @@ __all__ = [
     "Condition",
     "GranularMapSolver",
     "GranularPDE",
+    "analysis",
     "case2_fraction",
     "diffuse",
     "initial_state",
     "paper_mobility",
     "paper_slope",
+    "trackers",
     "transfer",
 ]

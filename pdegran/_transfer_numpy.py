@@ -45,7 +45,7 @@ def transfer_numpy(
     """
     slope, mobility = python_function(slope), python_function(mobility)
     sigma = np.asarray(density, dtype=float)
-    offsets = list(zip(*disc_offsets(radius, dx)))
+    offsets = list(zip(*disc_offsets(radius, dx), strict=False))
     size = len(offsets)
 
     def at(field: np.ndarray, i: int, j: int) -> np.ndarray:

@@ -42,7 +42,9 @@ __all__ = [
 
 _logger = logging.getLogger(__name__)
 
-PatternKind = Literal["flat", "stripes", "squares", "hexagons", "localized", "disordered"]
+PatternKind = Literal[
+    "flat", "stripes", "squares", "hexagons", "localized", "disordered"
+]
 Arrangement = Literal["none", "single", "dipole", "tetramer", "chain", "cluster"]
 
 # --- thresholds and scales --------------------------------------------------------
@@ -69,9 +71,10 @@ the tensor at the wave number 2k of a stripe or sqrt(2) k of squares is below 1e
 
 ENVELOPE_WINDOW = 1.0
 """float: Width of the Gaussian (in wavelengths) that turns the local deviation from the
-background into an amplitude envelope. Like :data:`COHERENCE_WINDOW` it averages over a
-unit cell (residual modulation below 1 %) and still resolves patches a few wavelengths
-wide."""
+background into an amplitude envelope. It averages over several unit cells, so that the
+envelope of a domain-filling pattern, and even of isotropic noise, is nearly uniform
+(it stays above half its maximum on more than 98 % of the area), and still resolves
+patches a few wavelengths wide."""
 
 COVERAGE_LEVEL = 1 / 2
 """float: The pattern covers the part of the domain where the amplitude envelope exceeds
@@ -95,18 +98,20 @@ SPOT_LEVEL = 1 / 2
 Lattice sites of sinusoidal superpositions lie at 1.2 to 2.5 standard deviations, so
 they are all kept, while noise wiggles in flat regions are dropped."""
 
-ORDER_THRESHOLD = 0.7
+ORDER_THRESHOLD = 0.65
 """float: A spot set forms a lattice when its mean local bond-orientational order
-(psi4 or psi6) reaches this value. For n bonds in random directions the expected
-|<exp(i n theta)>| is sqrt(pi / (4 n)) = 0.36 (n = 6) and 0.44 (n = 4); extrema of
-band-limited noise score about 0.5, perfect lattices 1 and polycrystals with grain
-boundaries and dislocations 0.8 to 0.95."""
+(psi4 or psi6, whichever is larger) reaches this value. For n bonds in random
+directions the expected |<exp(i n theta)>| is sqrt(pi / (4 n)) = 0.36 (n = 6) and 0.44
+(n = 4); the extrema of band-limited isotropic noise (many modes) score 0.49 on average
+and 0.61 at the 99th percentile, while lattices with grain boundaries and dislocations
+from real runs score 0.67 to 0.95 and perfect lattices 1."""
 
-STRIPE_COHERENCE = 0.5
+STRIPE_COHERENCE = 0.6
 """float: A pattern is striped when the gradient-energy weighted coherence of the
 structure tensor reaches this value. One plane wave gives 1 and superpositions of
-equally strong waves in two or three directions (squares, hexagons) give 0; band-limited
-isotropic noise gives about 0.25 and labyrinthine stripes about 0.8."""
+equally strong waves in two or three directions (squares, hexagons) give 0 to 0.3;
+band-limited isotropic noise gives 0.35 on average and 0.43 at the 99th percentile,
+labyrinthine stripes of real runs 0.74 to 0.85. The value lies midway."""
 
 OSCILLON_LEVEL = 0.4
 """float: A localized excitation must deviate from the background by at least this
@@ -250,14 +255,16 @@ class Oscillons:
             return "single" if n == 1 else "none"
         sep = self.separations()
         dist = np.hypot(sep[..., 0], sep[..., 1])
-        bonded = dist < OSCILLON_BOND_RANGE * (self.radii[:, None] + self.radii[None, :])
+        bonded = dist < OSCILLON_BOND_RANGE * (
+            self.radii[:, None] + self.radii[None, :]
+        )
         if not _is_connected(bonded):
             return "cluster"
         if n == 2:
             return "dipole" if self.phases[0] != self.phases[1] else "cluster"
         if n == 4 and _is_tetramer(sep, dist):
             return "tetramer"
-        if _is_chain(sep, dist, self.phases):
+        if _is_chain(_unwrap(sep, bonded), self.phases):
             return "chain"
         return "cluster"
 
@@ -490,7 +497,9 @@ def _skewness(data: np.ndarray) -> float:
 
 def _coverage(data: np.ndarray, spec: _Spectrum, wavelength: float) -> float:
     """Fraction of the area where the amplitude envelope exceeds its half maximum."""
-    envelope = _smooth(np.abs(data - np.median(data)), spec, ENVELOPE_WINDOW * wavelength)
+    envelope = _smooth(
+        np.abs(data - np.median(data)), spec, ENVELOPE_WINDOW * wavelength
+    )
     return float(np.mean(envelope >= COVERAGE_LEVEL * envelope.max()))
 
 
@@ -502,8 +511,12 @@ def _spots(
     Returns:
         tuple: sign (+1 maxima, -1 minima), psi4, psi6 and number of spots of that sign
     """
-    smoothed = fft.irfft2(spec.transform * _gauss(spec, SMOOTHING * wavelength), s=data.shape)
-    size = tuple(max(3, int(round(SPOT_NEIGHBOURHOOD * wavelength / h)) | 1) for h in spacing)
+    smoothed = fft.irfft2(
+        spec.transform * _gauss(spec, SMOOTHING * wavelength), s=data.shape
+    )
+    size = tuple(
+        max(3, round(SPOT_NEIGHBOURHOOD * wavelength / h) | 1) for h in spacing
+    )
     level = SPOT_LEVEL * smoothed.std()
     box = np.array(data.shape) * spacing
     results = {}
@@ -511,11 +524,11 @@ def _spots(
         points = _extrema(sign * smoothed, size, level) * spacing
         results[sign] = (*_bond_order(points, box), len(points))
     order = {s: max(r[0], r[1]) for s, r in results.items()}
-    if min(order.values()) >= ORDER_THRESHOLD:
-        # both extremum sets are lattices (squares): spots are the sharper extrema
-        sign = 1 if _skewness(data) >= 0 else -1
-    else:
-        sign = 1 if order[1] >= order[-1] else -1
+    # spots are the sharp, isolated extrema, towards which the field is skewed; when
+    # those do not form a lattice, the other sign is taken if it does better
+    sign = 1 if _skewness(data) >= 0 else -1
+    if order[sign] < ORDER_THRESHOLD and order[-sign] > order[sign]:
+        sign = -sign
     return (sign, *results[sign])
 
 
@@ -561,7 +574,7 @@ def classify(field) -> PatternClass:
         kind = "stripes"
     elif psi6 >= ORDER_THRESHOLD and psi6 > psi4:
         kind = "hexagons"
-    elif psi4 >= ORDER_THRESHOLD:
+    elif psi4 >= ORDER_THRESHOLD and psi4 > psi6:
         kind = "squares"
     else:
         kind = "disordered"
@@ -705,9 +718,24 @@ def _is_tetramer(sep: np.ndarray, dist: np.ndarray) -> bool:
     return False
 
 
-def _is_chain(sep: np.ndarray, dist: np.ndarray, phases: np.ndarray) -> bool:
-    """Whether points lie on a line with alternating phases along it."""
-    points = sep[0]  # positions relative to the first point, unwrapped
+def _unwrap(sep: np.ndarray, bonded: np.ndarray) -> np.ndarray:
+    """Positions of a connected structure unwrapped along its bonds.
+
+    Minimum-image vectors are only valid between close points, so each point is placed
+    relative to the one it is bonded to in a breadth-first traversal from point 0.
+    """
+    from scipy.sparse.csgraph import breadth_first_order
+
+    order, predecessors = breadth_first_order(bonded, 0, directed=False)
+    positions = np.zeros((len(sep), 2))
+    for j in order[1:]:
+        i = predecessors[j]
+        positions[j] = positions[i] + sep[i, j]
+    return positions
+
+
+def _is_chain(points: np.ndarray, phases: np.ndarray) -> bool:
+    """Whether (unwrapped) points lie on a line with alternating phases along it."""
     centred = points - points.mean(axis=0)
     _, sv, vt = np.linalg.svd(centred, full_matrices=False)
     if sv[1] > np.tan(ANGLE_TOLERANCE) * sv[0]:

@@ -46,7 +46,9 @@ class Condition:
     def resolve(self, **defaults: float) -> Condition:
         """This condition with its unset fields taken from `defaults`."""
         missing = {
-            name: value for name, value in defaults.items() if getattr(self, name) is None
+            name: value
+            for name, value in defaults.items()
+            if getattr(self, name) is None
         }
         return dataclasses.replace(self, **missing)
 

@@ -85,7 +85,9 @@ class GranularPDE(PDEBase):
             msg = "conditions must be a sequence of pdegran.Condition"
             raise ValueError(msg)
         # the model's values go through Condition's checks, too
-        defaults = Condition(alpha=1, epsilon=0, radius=radius, diffusion=diffusion, c=c)
+        defaults = Condition(
+            alpha=1, epsilon=0, radius=radius, diffusion=diffusion, c=c
+        )
         self.radius, self.diffusion = defaults.radius, defaults.diffusion
         self.c = defaults.c
         self.conditions = tuple(
@@ -125,7 +127,9 @@ class GranularPDE(PDEBase):
                 args.append(f"{name}={_function_name(func)}")
         return f"{self.__class__.__name__}({', '.join(args)})"
 
-    def make_stages(self, state: ScalarField) -> list[tuple[TransferStage, DiffusionStage]]:
+    def make_stages(
+        self, state: ScalarField
+    ) -> list[tuple[TransferStage, DiffusionStage]]:
         """Check `state` and build both stages of every condition for its grid.
 
         Args:
@@ -147,8 +151,9 @@ class GranularPDE(PDEBase):
             for cond in self.conditions
         ]
 
-    def solve(self, state, t_range, dt=None, tracker="auto", *, solver="granular",
-              **kwargs):
+    def solve(
+        self, state, t_range, dt=None, tracker="auto", *, solver="granular", **kwargs
+    ):
         """Run the map from `state` over `t_range` (in collisions).
 
         Like :meth:`pde.PDEBase.solve`, but the map advances in whole steps (dt = 1)

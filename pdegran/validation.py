@@ -12,8 +12,9 @@ NEGATIVE_RTOL = 1e-12
 spectral diffusion leaves round-off of this size where all grains left a site."""
 
 
-def check_finite_number(value: float, name: str, *, minimum: float | None = None,
-                        strict: bool = False) -> float:
+def check_finite_number(
+    value: float, name: str, *, minimum: float | None = None, strict: bool = False
+) -> float:
     """Return `value` as a float after checking that it is finite and in range.
 
     Args:

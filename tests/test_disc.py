@@ -14,14 +14,14 @@ from pdegran.disc import disc_offsets, disc_reach
 )
 def test_disc_sizes(radius, dx, size):
     """The number of lattice points with 0 < |r| <= R (Gauss circle counts)."""
-    di, dj = disc_offsets(radius, dx)
+    di, _dj = disc_offsets(radius, dx)
     assert len(di) == size
 
 
 def test_disc_is_symmetric_and_excludes_centre():
     """With every offset the disc holds its opposite, and never the centre."""
     di, dj = disc_offsets(4.7, 1.0)
-    pairs = set(zip(di.tolist(), dj.tolist()))
+    pairs = set(zip(di.tolist(), dj.tolist(), strict=False))
     assert (0, 0) not in pairs
     assert all((-i, -j) in pairs for i, j in pairs)
 

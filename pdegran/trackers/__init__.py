@@ -1,0 +1,35 @@
+"""py-pde trackers for granular patterns, registered by name on import.
+
+========================= ================== ==========================================
+class                     name               what it does
+========================= ================== ==========================================
+PhaseSnapshotTracker      ``phases``         both phases of f/2 patterns, in storages
+MassTracker               ``mass``           total mass and drift; stops past a bound
+PatternTracker            ``pattern``        :func:`~pdegran.analysis.classify` series
+PeriodicStateTracker      ``periodic_state`` stops once periodic, records the period
+MobilityTracker           ``mobility``       fraction of sites in Case 2
+========================= ================== ==========================================
+
+They live inside the package because a top-level package named ``trackers`` would
+clash with an unrelated library of that name on PyPI.
+"""
+
+from __future__ import annotations
+
+from ._series import read_tracker_data
+from .interrupts import BurstInterrupts
+from .mass import MassTracker
+from .mobility import MobilityTracker
+from .pattern import PatternTracker
+from .periodic import PeriodicStateTracker
+from .phases import PhaseSnapshotTracker
+
+__all__ = [
+    "BurstInterrupts",
+    "MassTracker",
+    "MobilityTracker",
+    "PatternTracker",
+    "PeriodicStateTracker",
+    "PhaseSnapshotTracker",
+    "read_tracker_data",
+]

@@ -1,0 +1,94 @@
+"""Time series that trackers collect, with NumPy, dict and file access."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+class TrackedSeries:
+    """Mixin for trackers that record named values at each handled time.
+
+    The values are available as NumPy arrays (:attr:`data`), as a JSON-native dict
+    (:meth:`to_dict`), and in a ``.json`` or ``.npz`` file (:meth:`to_file`, read back
+    by :func:`read_tracker_data`); a tracker given a `filename` writes it when the
+    simulation ends.
+    """
+
+    filename: str | Path | None = None
+
+    def _clear_series(self) -> None:
+        """Forget what was recorded (a tracker starts afresh in each run)."""
+        self._series: dict[str, list] = {"time": []}
+
+    def _record(self, t: float, **values: Any) -> None:
+        """Append the values observed at time `t`."""
+        if not hasattr(self, "_series"):
+            self._clear_series()
+        self._series["time"].append(float(t))
+        for key, value in values.items():
+            self._series.setdefault(key, []).append(_native(value))
+
+    @property
+    def times(self) -> np.ndarray:
+        """:class:`~numpy.ndarray`: the times at which values were recorded"""
+        return self.data["time"]
+
+    @property
+    def data(self) -> dict[str, np.ndarray]:
+        """dict: each recorded quantity as an array, with the key "time" for times"""
+        series = getattr(self, "_series", {"time": []})
+        return {key: np.array(values) for key, values in series.items()}
+
+    def to_dict(self) -> dict[str, list]:
+        """The recorded values as lists of JSON-native values."""
+        series = getattr(self, "_series", {"time": []})
+        return {key: list(values) for key, values in series.items()}
+
+    def to_file(self, filename: str | Path) -> None:
+        """Write the recorded values to a ``.json`` or ``.npz`` file.
+
+        Args:
+            filename (str or :class:`~pathlib.Path`): Where to write; the extension
+                selects the format
+        """
+        path = Path(filename)
+        if path.suffix == ".json":
+            path.write_text(json.dumps(self.to_dict()))
+        elif path.suffix == ".npz":
+            np.savez(path, **self.data)
+        else:
+            msg = f"Tracker data can be written to .json or .npz, not {path.name!r}"
+            raise ValueError(msg)
+
+    def _write_file(self) -> None:
+        """Write the file the tracker was asked for, if any."""
+        if self.filename is not None:
+            self.to_file(self.filename)
+
+
+def read_tracker_data(filename: str | Path) -> dict[str, np.ndarray]:
+    """Read what :meth:`TrackedSeries.to_file` wrote.
+
+    Args:
+        filename (str or :class:`~pathlib.Path`): A ``.json`` or ``.npz`` file
+
+    Returns:
+        dict: each quantity as an array, with the key "time" for the times
+    """
+    path = Path(filename)
+    if path.suffix == ".json":
+        return {k: np.array(v) for k, v in json.loads(path.read_text()).items()}
+    if path.suffix == ".npz":
+        with np.load(path) as data:
+            return {key: data[key] for key in data.files}
+    msg = f"Tracker data are read from .json or .npz files, not {path.name!r}"
+    raise ValueError(msg)
+
+
+def _native(value: Any) -> Any:
+    """A JSON-native version of a NumPy scalar (other values pass unchanged)."""
+    return value.item() if isinstance(value, np.generic) else value

@@ -1,0 +1,71 @@
+"""Record the total mass and stop when it drifts."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from pde.trackers.trackers import MaterialConservationTracker
+
+from ._series import TrackedSeries
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from pde.fields.base import FieldBase
+    from pde.trackers.interrupts import InterruptData
+
+
+class MassTracker(TrackedSeries, MaterialConservationTracker):
+    """Total mass and its relative drift over time; stops past a tolerance.
+
+    Builds on py-pde's :class:`~pde.trackers.MaterialConservationTracker` (same test,
+    tighter defaults suited to a map that conserves mass to round-off) and records
+    ``mass`` (the integral of the density) and ``drift`` = (mass - mass_0) / mass_0.
+    """
+
+    name = "mass"
+
+    def __init__(
+        self,
+        interrupts: InterruptData = 1,
+        *,
+        rtol: float = 1e-10,
+        atol: float = 0.0,
+        filename: str | Path | None = None,
+    ):
+        """
+        Args:
+            interrupts: When to check, as for py-pde's trackers
+            rtol (float): Largest relative drift accepted
+            atol (float): Largest absolute drift accepted (in units of mass)
+            filename (str or :class:`~pathlib.Path`, optional): ``.json`` or ``.npz``
+                file the series is written to when the run ends
+        """
+        super().__init__(interrupts=interrupts, atol=atol, rtol=rtol)
+        self.filename = filename
+
+    def initialize(self, field: FieldBase, info: dict | None = None) -> float:
+        """Remember the initial mass."""
+        self._clear_series()
+        self._initial_mass = field.integral
+        return super().initialize(field, info)
+
+    def handle(self, field: FieldBase, t: float) -> None:
+        """Record the mass and stop the run if it drifted too far."""
+        mass = field.integral
+        mass0 = self._initial_mass
+        drift = (mass - mass0) / mass0 if mass0 else 0.0
+        self._record(t, mass=mass, drift=drift)
+        try:
+            super().handle(field, t)
+        except StopIteration:
+            msg = (
+                f"Mass is not conserved: relative drift {drift:.3g} at t={t:g} "
+                f"(tolerance rtol={self.rtol:g}, atol={self.atol:g})"
+            )
+            raise StopIteration(msg) from None
+
+    def finalize(self, info: dict | None = None) -> None:
+        """Write the file, if one was asked for."""
+        super().finalize(info)
+        self._write_file()

@@ -1,0 +1,94 @@
+"""The fraction of sites whose grains all leave (Case 2) over time."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from pde.trackers.base import TrackerBase
+
+from ..condition import Condition
+from ..functions import paper_mobility, paper_slope
+from ..stages import TransferStage
+from ..validation import check_grid
+from ._series import TrackedSeries
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from pde.fields.base import FieldBase
+    from pde.trackers.interrupts import InterruptData
+
+    from ..model import GranularPDE
+
+PAPER_FUNCTIONS = ("pdegran.functions.paper_slope", "pdegran.functions.paper_mobility")
+
+
+class MobilityTracker(TrackedSeries, TrackerBase):
+    """Fraction of sites in Case 2 in the step that starts at each interrupt.
+
+    The paper reports more than 85% for squares and less than 80% for stripes. The
+    model comes from `eq`, or, when the tracker is created by name (``"mobility"``),
+    from the parameters the map solver puts in its info.
+    """
+
+    name = "mobility"
+
+    def __init__(
+        self,
+        interrupts: InterruptData = 1,
+        *,
+        eq: GranularPDE | None = None,
+        filename: str | Path | None = None,
+    ):
+        """
+        Args:
+            interrupts: When to measure, as for py-pde's trackers
+            eq (:class:`~pdegran.GranularPDE`, optional): The model; taken from the
+                solver's info if omitted
+            filename (str or :class:`~pathlib.Path`, optional): ``.json`` or ``.npz``
+                file the series is written to when the run ends
+        """
+        super().__init__(interrupts=interrupts)
+        self.eq = eq
+        self.filename = filename
+
+    def initialize(self, field: FieldBase, info: dict | None = None) -> float:
+        """Build the transfer stage of each condition for the field's grid."""
+        self._clear_series()
+        dx = check_grid(field.grid)
+        conditions, slope, mobility = self._model(info)
+        self._stages = [
+            TransferStage(field.grid.shape, dx, cond, slope=slope, mobility=mobility)
+            for cond in conditions
+        ]
+        self._out = np.empty(field.grid.shape)
+        return super().initialize(field, info)
+
+    def _model(self, info: dict | None) -> tuple[list[Condition], object, object]:
+        """The conditions and functions, from `eq` or from the solver's info."""
+        if self.eq is not None:
+            return list(self.eq.conditions), self.eq.slope, self.eq.mobility
+        model = (info or {}).get("solver", {}).get("model")
+        if model is None:
+            msg = (
+                "MobilityTracker needs the model: run it with the 'granular' solver or "
+                "pass eq=GranularPDE(...)"
+            )
+            raise ValueError(msg)
+        if (model["slope"], model["mobility"]) != PAPER_FUNCTIONS:
+            msg = "The model uses custom functions: pass eq= to MobilityTracker"
+            raise ValueError(msg)
+        conditions = [Condition(**cond) for cond in model["conditions"]]
+        return conditions, paper_slope, paper_mobility
+
+    def handle(self, field: FieldBase, t: float) -> None:
+        """Record the Case-2 fraction of the next step."""
+        stage = self._stages[round(t) % len(self._stages)]
+        fraction = stage(field.data, self._out) / field.data.size
+        self._record(t, case2_fraction=fraction)
+
+    def finalize(self, info: dict | None = None) -> None:
+        """Write the file, if one was asked for."""
+        super().finalize(info)
+        self._write_file()

@@ -1,0 +1,78 @@
+"""Stop once the state repeats with period 1, 2 or 4."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from pde.trackers.base import FinishedSimulation, TrackerBase
+
+from ..analysis import period
+from ._series import TrackedSeries
+from .interrupts import BurstInterrupts
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from pde.fields.base import FieldBase
+    from pde.trackers.interrupts import InterruptData
+
+BURST = 8
+"""int: consecutive states taken at each check, enough for period 4 (two cycles)."""
+
+
+class PeriodicStateTracker(TrackedSeries, TrackerBase):
+    """Stop once the state is periodic in time, and record the period.
+
+    At each interrupt t the tracker takes the states at t, ..., t + 7 and applies
+    :func:`~pdegran.analysis.period`: the smallest p in 1, 2, 4 with
+    max|s_{n+p} - s_n| <= rtol max|s_{n+1} - s_n|. f/2 patterns give p = 2; the slow
+    drift of defects keeps them from being exact, hence a loose default `rtol`.
+    """
+
+    name = "periodic_state"
+
+    def __init__(
+        self,
+        interrupts: InterruptData = 50,
+        *,
+        rtol: float = 0.1,
+        stop: bool = True,
+        filename: str | Path | None = None,
+    ):
+        """
+        Args:
+            interrupts: When to start a check, as for py-pde's trackers
+            rtol (float): Change over a period relative to the change per step
+            stop (bool): Whether to stop the run once a period is found
+            filename (str or :class:`~pathlib.Path`, optional): ``.json`` or ``.npz``
+                file the series is written to when the run ends
+        """
+        super().__init__(interrupts=BurstInterrupts(interrupts, BURST))
+        self.rtol = rtol
+        self.stop = stop
+        self.filename = filename
+        self.period: int | None = None
+
+    def initialize(self, field: FieldBase, info: dict | None = None) -> float:
+        """Start a new series."""
+        self._clear_series()
+        self._burst: list = []
+        self.period = None
+        return super().initialize(field, info)
+
+    def handle(self, field: FieldBase, t: float) -> None:
+        """Collect the burst, then decide on the period."""
+        self._burst.append(field.data.copy())
+        if len(self._burst) < BURST:
+            return
+        self.period = period(self._burst, rtol=self.rtol)
+        self._burst = []
+        self._record(t, period=-1 if self.period is None else self.period)
+        if self.stop and self.period is not None:
+            msg = f"State is periodic with period {self.period}"
+            raise FinishedSimulation(msg)
+
+    def finalize(self, info: dict | None = None) -> None:
+        """Write the file, if one was asked for."""
+        super().finalize(info)
+        self._write_file()
