@@ -63,8 +63,12 @@ def measure(size: int, radius: float, repeats: int) -> dict:
     state = pde.ScalarField(grid, density)
     steps = 20 * number
     eq.solve(state, t_range=1, tracker=None)  # warm-up of the solver's set-up
-    full = median_time(lambda: eq.solve(state, t_range=steps, tracker=None),
-                       max(3, repeats // 3)) / steps  # fmt: skip
+    full = (
+        median_time(
+            lambda: eq.solve(state, t_range=steps, tracker=None), max(3, repeats // 3)
+        )
+        / steps
+    )
     pair_visits = 2 * density.size * transfer.disc_size
     work = transfer._padded.nbytes + transfer._weight.nbytes
     return {
@@ -89,24 +93,31 @@ def main() -> None:
     args = parser.parse_args()
 
     start = time.perf_counter()
-    pdegran.transfer(np.random.default_rng(0).uniform(9, 11, (64, 64)), alpha=3,
-                     epsilon=-3, radius=6)  # fmt: skip
-    print(f"first call (compilation or loading the numba cache): "
-          f"{time.perf_counter() - start:.2f} s")  # fmt: skip
+    pdegran.transfer(
+        np.random.default_rng(0).uniform(9, 11, (64, 64)), alpha=3, epsilon=-3, radius=6
+    )
+    print(
+        f"first call (compilation or loading the numba cache): "
+        f"{time.perf_counter() - start:.2f} s"
+    )
 
-    header = (f"{'grid':>8} {'R':>4} {'K':>4} {'stage 1':>10} {'stage 2':>10} "
-              f"{'full step':>10} {'full/st1':>8} {'pairs/s':>9} {'ns/pair':>8} "
-              f"{'work/grid':>9}")  # fmt: skip
+    header = (
+        f"{'grid':>8} {'R':>4} {'K':>4} {'stage 1':>10} {'stage 2':>10} "
+        f"{'full step':>10} {'full/st1':>8} {'pairs/s':>9} {'ns/pair':>8} "
+        f"{'work/grid':>9}"
+    )
     print(header)
     for size in args.sizes:
         for radius in args.radii:
             if 2 * radius >= size:
                 continue
             r = measure(size, radius, args.repeats)
-            print(f"{size:>5}^2 {radius:>4g} {r['K']:>4} {r['first'] * 1e3:>8.3f}ms "
-                  f"{r['second'] * 1e3:>8.3f}ms {r['full'] * 1e3:>8.3f}ms "
-                  f"{r['full'] / r['first']:>8.2f} {r['throughput']:>9.2e} "
-                  f"{r['ns_per_pair']:>8.3f} {r['work_arrays']:>9.2f}")  # fmt: skip
+            print(
+                f"{size:>5}^2 {radius:>4g} {r['K']:>4} {r['first'] * 1e3:>8.3f}ms "
+                f"{r['second'] * 1e3:>8.3f}ms {r['full'] * 1e3:>8.3f}ms "
+                f"{r['full'] / r['first']:>8.2f} {r['throughput']:>9.2e} "
+                f"{r['ns_per_pair']:>8.3f} {r['work_arrays']:>9.2f}"
+            )
 
     density = patterned_density(128)
     params = {"alpha": 3, "epsilon": -3, "radius": 6}

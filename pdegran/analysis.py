@@ -621,15 +621,19 @@ def _periodic_labels(mask: np.ndarray) -> tuple[np.ndarray, int]:
 
 
 def _regions(
-    dev: np.ndarray, mask: np.ndarray, spacing: np.ndarray
+    excess: np.ndarray, mask: np.ndarray, spacing: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Deviation-weighted centres (cell indices) and equivalent radii of regions."""
+    """Centres (cell indices) and equivalent radii of the regions of `mask`.
+
+    Centres are weighted by the excess over the detection level, so that cells at the
+    rim of a region, which enter or leave it with the discretisation, barely count.
+    """
     labels, n = _periodic_labels(mask)
     if n == 0:
         return np.empty((0, 2)), np.empty(0)
     idx = np.nonzero(mask)
     lab = labels[idx]
-    weight = np.abs(dev[idx])
+    weight = excess[idx]
     _, first = np.unique(lab, return_index=True)  # reference cell of each region
     centres = np.empty((n, 2))
     for axis, size in enumerate(mask.shape):
@@ -677,7 +681,8 @@ def find_oscillons(
     threshold = max(level * float(np.abs(dev).max()), floor)
     centres, radii, phases = [], [], []
     for phase in (1, -1):
-        c, r = _regions(dev, phase * dev >= threshold, spacing)
+        excess = phase * dev - threshold
+        c, r = _regions(excess, excess >= 0, spacing)
         centres.append(c)
         radii.append(r)
         phases.append(np.full(len(r), phase, dtype=int))

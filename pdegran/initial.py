@@ -1,4 +1,4 @@
-"""Initial densities: the paper's noisy flat layer."""
+"""Initial densities: the paper's noisy flat layer, a bump, a patch of a pattern."""
 
 from __future__ import annotations
 
@@ -41,3 +41,74 @@ def initial_state(
         raise ValueError(msg)
     data = mean + rng.uniform(-noise, noise, size=grid.shape)
     return ScalarField(grid, data, label="density")
+
+
+def _distance(grid, center) -> np.ndarray:
+    """Minimum-image distance of every cell centre from `center`."""
+    lower = np.array([bounds[0] for bounds in grid.axes_bounds])
+    lengths = np.array([bounds[1] - bounds[0] for bounds in grid.axes_bounds])
+    if center is None:
+        center = lower + lengths / 2
+    delta = grid.cell_coords - np.asarray(center, dtype=float)
+    delta -= lengths * np.round(delta / lengths)
+    return np.sqrt((delta**2).sum(axis=-1))
+
+
+def gaussian_bump(
+    grid,
+    *,
+    amplitude: float,
+    width: float,
+    mean: float = 10.0,
+    center: tuple[float, float] | None = None,
+) -> ScalarField:
+    """A flat layer with one Gaussian bump, to probe hysteresis and oscillons.
+
+    Args:
+        grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+        amplitude (float): Height of the bump above the mean (may be negative)
+        width (float): Standard deviation of the Gaussian, in length units
+        mean (float): Density far from the bump
+        center (tuple, optional): Position of the bump; the grid's centre by default
+
+    Returns:
+        :class:`~pde.fields.ScalarField`: the density
+    """
+    check_grid(grid)
+    width = check_finite_number(width, "width", minimum=0, strict=True)
+    mean = check_finite_number(mean, "mean", minimum=0)
+    amplitude = check_finite_number(amplitude, "amplitude", minimum=-mean)
+    bump = np.exp(-(_distance(grid, center) ** 2) / (2 * width**2))
+    return ScalarField(grid, mean + amplitude * bump, label="density")
+
+
+def cut_patch(
+    pattern: ScalarField,
+    *,
+    width: float,
+    center: tuple[float, float] | None = None,
+    background: float | None = None,
+) -> ScalarField:
+    """A patch of `pattern` on a flat background, cut with a Gaussian window.
+
+    The result is ``background + (pattern - background) * w`` with
+    ``w = exp(-r^2 / (2 width^2))``, so it stays non-negative and, with the pattern's
+    mean as background, keeps nearly the same mass.
+
+    Args:
+        pattern (:class:`~pde.fields.ScalarField`): A developed pattern
+        width (float): Standard deviation of the window, in length units
+        center (tuple, optional): Centre of the patch; the grid's centre by default
+        background (float, optional): Density outside; the pattern's mean by default
+
+    Returns:
+        :class:`~pde.fields.ScalarField`: the density
+    """
+    check_grid(pattern.grid)
+    width = check_finite_number(width, "width", minimum=0, strict=True)
+    if background is None:
+        background = float(pattern.data.mean())
+    background = check_finite_number(background, "background", minimum=0)
+    window = np.exp(-(_distance(pattern.grid, center) ** 2) / (2 * width**2))
+    data = background + (pattern.data - background) * window
+    return ScalarField(pattern.grid, data, label="density")

@@ -177,8 +177,10 @@ class GranularPDE(PDEBase):
         solver_class = solver
         if isinstance(solver, str):
             solver_class = GranularMapSolver._subclasses.get(solver)
-        if not (isinstance(solver_class, type) and
-                issubclass(solver_class, GranularMapSolver)):  # fmt: skip
+        if not (
+            isinstance(solver_class, type)
+            and issubclass(solver_class, GranularMapSolver)
+        ):
             msg = f"GranularPDE cannot use solver {solver!r}. {MAP_ONLY_MESSAGE}"
             raise ValueError(msg)
         return super().solve(state, t_range, 1, tracker, solver=solver, **kwargs)

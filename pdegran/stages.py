@@ -92,10 +92,17 @@ class TransferStage:
         cond = self.condition
         return int(
             self._kernel(
-                density, self._padded, self._weight, *self.offsets, self.pad,
-                cond.alpha, cond.epsilon, cond.c, out,
+                density,
+                self._padded,
+                self._weight,
+                *self.offsets,
+                self.pad,
+                cond.alpha,
+                cond.epsilon,
+                cond.c,
+                out,
             )
-        )  # fmt: skip
+        )
 
 
 class DiffusionStage:
@@ -160,9 +167,12 @@ def transfer(
     data = check_density(density)
     dx = check_finite_number(dx, "dx", minimum=0, strict=True)
     stage = TransferStage(
-        data.shape, dx, _condition(alpha, epsilon, radius, c),
-        slope=slope, mobility=mobility,
-    )  # fmt: skip
+        data.shape,
+        dx,
+        _condition(alpha, epsilon, radius, c),
+        slope=slope,
+        mobility=mobility,
+    )
     out = np.empty_like(data)
     stage(np.ascontiguousarray(data), out)
     return out
@@ -217,7 +227,10 @@ def case2_fraction(
     data = check_density(density)
     dx = check_finite_number(dx, "dx", minimum=0, strict=True)
     stage = TransferStage(
-        data.shape, dx, _condition(alpha, epsilon, radius, c),
-        slope=slope, mobility=mobility,
-    )  # fmt: skip
+        data.shape,
+        dx,
+        _condition(alpha, epsilon, radius, c),
+        slope=slope,
+        mobility=mobility,
+    )
     return stage(np.ascontiguousarray(data), np.empty_like(data)) / data.size

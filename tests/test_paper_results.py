@@ -26,8 +26,9 @@ def run_last_frames(eq, state, steps):
     """The final three consecutive states of a run of `steps` steps."""
     storage = pde.MemoryStorage()
     interrupts = pde.FixedInterrupts([steps - 2, steps - 1, steps])
-    _, info = eq.solve(state, t_range=steps, tracker=storage.tracker(interrupts),
-                       ret_info=True)  # fmt: skip
+    _, info = eq.solve(
+        state, t_range=steps, tracker=storage.tracker(interrupts), ret_info=True
+    )
     return [frame.data for frame in storage], info["solver"]["case2_fraction"]
 
 

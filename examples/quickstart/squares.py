@@ -13,6 +13,10 @@ state = pdegran.initial_state(grid, mean=10, noise=1e-3, seed=0)
 eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=6, diffusion=3.65, c=0.7)
 
 result = eq.solve(state, t_range=100, tracker=["progress"])
-result.plot(title="squares, alpha=3, epsilon=-3, t=100", cmap="gray",
-            filename="squares.png", action="close")  # fmt: skip
+result.plot(
+    title="squares, alpha=3, epsilon=-3, t=100",
+    cmap="gray",
+    filename="squares.png",
+    action="close",
+)
 print("wrote squares.png")

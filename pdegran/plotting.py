@@ -1,0 +1,165 @@
+"""Figures in the style of the paper: shadowgraphs, 3-D perspectives and movies."""
+
+from __future__ import annotations
+
+import logging
+import shutil
+from typing import TYPE_CHECKING
+
+import matplotlib as mpl
+import matplotlib.pyplot as plt
+import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from pathlib import Path
+
+    from pde import ScalarField
+    from pde.storage.base import StorageBase
+
+_logger = logging.getLogger(__name__)
+
+NO_FFMPEG_MESSAGE = (
+    "Movies need ffmpeg: install the 'imageio-ffmpeg' package (pip install "
+    "imageio-ffmpeg, a dependency of pdegran) or put an ffmpeg program on the PATH"
+)
+
+
+def _extent(field: ScalarField) -> list[float]:
+    """The plot extent [x0, x1, y0, y1] of a field on a 2-D Cartesian grid."""
+    (x0, x1), (y0, y1) = field.grid.axes_bounds
+    return [x0, x1, y0, y1]
+
+
+def shadowgraph(
+    fields: Sequence[ScalarField],
+    *,
+    titles: Sequence[str] | None = None,
+    filename: str | Path | None = None,
+) -> mpl.figure.Figure:
+    """Gray-scale images of densities side by side, white = high (paper's Fig. 2).
+
+    Args:
+        fields (sequence of :class:`~pde.fields.ScalarField`): Densities, e.g. both
+            phases of an f/2 pattern
+        titles (sequence of str, optional): One title per panel
+        filename (str or :class:`~pathlib.Path`, optional): Where to save the figure
+
+    Returns:
+        :class:`matplotlib.figure.Figure`: the figure (closed when it was saved)
+    """
+    fig, axes = plt.subplots(
+        1,
+        len(fields),
+        figsize=(4 * len(fields), 4),
+        squeeze=False,
+        layout="constrained",
+    )
+    for i, (ax, field) in enumerate(zip(axes[0], fields, strict=True)):
+        # py-pde stores data[x, y]; images have rows of constant y
+        ax.imshow(field.data.T, cmap="gray", origin="lower", extent=_extent(field))
+        ax.set_xticks([])
+        ax.set_yticks([])
+        if titles is not None:
+            ax.set_title(titles[i])
+    return _finish(fig, filename)
+
+
+def perspective(
+    fields: Sequence[ScalarField],
+    *,
+    titles: Sequence[str] | None = None,
+    filename: str | Path | None = None,
+    max_points: int = 96,
+) -> mpl.figure.Figure:
+    """Three-dimensional perspectives of densities (paper's Figs. 3 and 6).
+
+    Args:
+        fields (sequence of :class:`~pde.fields.ScalarField`): Densities to show
+        titles (sequence of str, optional): One title per panel
+        filename (str or :class:`~pathlib.Path`, optional): Where to save the figure
+        max_points (int): Surfaces are drawn with at most this many points per axis
+
+    Returns:
+        :class:`matplotlib.figure.Figure`: the figure (closed when it was saved)
+    """
+    fig = plt.figure(figsize=(5 * len(fields), 4), layout="constrained")
+    top = max(field.data.max() for field in fields)
+    for i, field in enumerate(fields):
+        ax = fig.add_subplot(1, len(fields), i + 1, projection="3d")
+        xx, yy = np.meshgrid(*field.grid.axes_coords, indexing="ij")
+        step = max(1, int(np.ceil(max(field.data.shape) / max_points)))
+        part = (slice(None, None, step),) * 2
+        ax.plot_surface(
+            xx[part],
+            yy[part],
+            field.data[part],
+            cmap="gray",
+            linewidth=0,
+            antialiased=False,
+            vmin=0,
+            vmax=top,
+        )
+        ax.set_zlim(0, top)
+        ax.set_axis_off()
+        if titles is not None:
+            ax.set_title(titles[i])
+    return _finish(fig, filename)
+
+
+def _finish(fig: mpl.figure.Figure, filename: str | Path | None) -> mpl.figure.Figure:
+    """Save and close `fig` if a filename is given."""
+    if filename is not None:
+        fig.savefig(filename, dpi=100)
+        plt.close(fig)
+        _logger.info("Wrote %s", filename)
+    return fig
+
+
+def ensure_ffmpeg() -> str:
+    """Make an ffmpeg program available to matplotlib and return its path.
+
+    Uses ffmpeg from the PATH, else the binary that the imageio-ffmpeg wheel carries.
+
+    Raises:
+        RuntimeError: if neither exists, with a message saying how to get one
+    """
+    path = shutil.which(mpl.rcParams["animation.ffmpeg_path"])
+    if path is None:
+        try:
+            import imageio_ffmpeg
+
+            path = imageio_ffmpeg.get_ffmpeg_exe()
+        except (ImportError, RuntimeError) as err:
+            raise RuntimeError(NO_FFMPEG_MESSAGE) from err
+        mpl.rcParams["animation.ffmpeg_path"] = path
+    return path
+
+
+def movie(
+    storage: StorageBase,
+    filename: str | Path,
+    *,
+    framerate: float = 10,
+    progress: bool = False,
+) -> None:
+    """Write an MP4 of the densities in `storage` through py-pde's movie writer.
+
+    Args:
+        storage (:class:`~pde.storage.base.StorageBase`): Frames, e.g. one phase of a
+            :class:`~pdegran.trackers.PhaseSnapshotTracker`, so the movie does not
+            flicker
+        filename (str or :class:`~pathlib.Path`): Where to write the movie
+        framerate (float): Frames per second
+        progress (bool): Whether to show a progress bar
+    """
+    from pde.visualization import movie as pde_movie
+
+    ensure_ffmpeg()
+    pde_movie(
+        storage,
+        str(filename),
+        progress=progress,
+        plot_args={"cmap": "gray", "colorbar": False},
+        movie_args={"framerate": framerate},
+    )

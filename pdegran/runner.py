@@ -1,0 +1,136 @@
+"""Run a scene and write what a researcher looks at: data, figures, summary, movie."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import logging
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import pde
+
+from .analysis import classify
+from .plotting import ensure_ffmpeg, movie, perspective, shadowgraph
+from .trackers import MassTracker, PhaseSnapshotTracker
+
+if TYPE_CHECKING:
+    from .scenes import Scene
+
+_logger = logging.getLogger(__name__)
+
+MOVIE_FRAMES = 100
+"""int: about how many frames a movie of one phase has"""
+STORED_FRAMES = 50
+"""int: about how many frames the HDF5 trajectory keeps"""
+
+
+def run_scene(
+    scene: Scene,
+    out_dir: str | Path,
+    *,
+    make_movie: bool = False,
+    progress: bool = True,
+) -> dict[str, Any]:
+    """Run `scene` and write its results into `out_dir`.
+
+    Writes ``trajectory.h5`` (py-pde's :class:`~pde.FileStorage`), ``shadowgraph.png``
+    and ``perspective.png`` of the last two states (both phases of an f/2 pattern),
+    ``summary.json`` (parameters, classification of each phase, mass drift, Case-2
+    fraction, runtime) and, with `make_movie`, ``movie.mp4`` of the final phase.
+    Everything is checked before the directory is created, so bad input writes nothing.
+
+    Args:
+        scene (:class:`~pdegran.scenes.Scene`): The scene, with any overrides applied
+        out_dir (str or :class:`~pathlib.Path`): Output directory (created)
+        make_movie (bool): Whether to write a movie (needs ffmpeg, found up front)
+        progress (bool): Whether to show a progress bar
+
+    Returns:
+        dict: the summary that ``summary.json`` holds
+    """
+    if make_movie:
+        ensure_ffmpeg()
+    state, eq = scene.create()
+    eq.make_stages(state)  # validates grid, state and parameters before any output
+    steps = scene.steps
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+
+    last_pair = PhaseSnapshotTracker(pde.FixedInterrupts([max(steps - 1, 0)]))
+    mass = MassTracker(interrupts=max(1, steps // STORED_FRAMES))
+    storage = pde.FileStorage(out / "trajectory.h5", write_mode="truncate")
+    trackers = [storage.tracker(max(1, steps // STORED_FRAMES)), last_pair, mass]
+    frames = PhaseSnapshotTracker(max(2, steps // MOVIE_FRAMES)) if make_movie else None
+    if frames is not None:
+        trackers.append(frames)
+    if progress:
+        trackers.append("progress")
+
+    start = time.perf_counter()
+    _, info = eq.solve(state, t_range=steps, tracker=trackers, ret_info=True)
+    runtime = time.perf_counter() - start
+
+    # the last two states, in time order: both phases of an f/2 pattern
+    pair = sorted(
+        (
+            (stored.times[-1], stored[-1])
+            for stored in last_pair.storages
+            if len(stored)
+        ),
+        key=lambda item: item[0],
+    )
+    times, fields = [t for t, _ in pair], [f for _, f in pair]
+    titles = [_phase_title(eq, t) for t in times]
+    shadowgraph(fields, titles=titles, filename=out / "shadowgraph.png")
+    perspective(fields, titles=titles, filename=out / "perspective.png")
+    if frames is not None:
+        movie(frames.storages[steps % 2], out / "movie.mp4")
+
+    summary = {
+        "scene": scene.name,
+        "description": scene.description,
+        "steps": steps,
+        "size": scene.size,
+        "spacing": scene.spacing,
+        "seed": scene.seed,
+        "model": eq.parameters,
+        "phases": [
+            {
+                "t": t,
+                "after": _previous_condition(eq, t),
+                **_native(dataclasses.asdict(classify(f))),
+            }
+            for t, f in pair
+        ],
+        "expected": scene.expected,
+        "mass_drift": float(abs(mass.data["drift"]).max()),
+        "case2_fraction": info["solver"]["case2_fraction"],
+        "runtime_s": runtime,
+        "stop_reason": info["controller"]["stop_reason"],
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    _logger.info("Wrote results of scene %s to %s", scene.name, out)
+    return summary
+
+
+def _previous_condition(eq, t: float) -> dict[str, float] | None:
+    """The condition of the step that produced the state at time `t`."""
+    if t < 1:
+        return None
+    cond = eq.condition_at(t - 1)
+    return {"alpha": cond.alpha, "epsilon": cond.epsilon}
+
+
+def _phase_title(eq, t: float) -> str:
+    """A panel title naming the time and the condition that led to it."""
+    cond = _previous_condition(eq, t)
+    if cond is None:
+        return f"t = {t:g}"
+    return f"t = {t:g}, after alpha = {cond['alpha']:g}, eps = {cond['epsilon']:g}"
+
+
+def _native(values: dict[str, Any]) -> dict[str, Any]:
+    """JSON-native copies of NumPy scalars in `values`."""
+    return {k: v.item() if hasattr(v, "item") else v for k, v in values.items()}
