@@ -161,19 +161,21 @@ class StructureFactor:
 
     @property
     def dk(self) -> float:
-        """float: width of the wave-number bins"""
+        """float: Width of the wave-number bins."""
         return float(self.k[1] - self.k[0]) if len(self.k) > 1 else float(self.k[0])
 
     @property
     def wavelength(self) -> float:
-        """float: dominant wavelength 2 pi / k_peak (inf for a flat field)"""
+        """float: Dominant wavelength 2 pi / k_peak (inf for a flat field)."""
         return 2 * np.pi / self.k_peak if self.k_peak > 0 else np.inf
 
     @property
     def peak_angles(self) -> np.ndarray:
-        """:class:`~numpy.ndarray`: angles of the local maxima of `angular_power`
-        that carry at least half the power of the strongest direction, strongest
-        first."""
+        """:class:`~numpy.ndarray`: Directions of the strongest modes.
+
+        These are the local maxima of `angular_power` that carry at least half the
+        power of the strongest direction, strongest first.
+        """
         p = self.angular_power
         is_max = (p >= np.roll(p, 1)) & (p > np.roll(p, -1)) & (p >= p.max() / 2)
         idx = np.flatnonzero(is_max)
@@ -207,7 +209,7 @@ class PatternClass:
 
     @property
     def phase(self) -> str | None:
-        """str or None: "peaks" (peak phase), "cells" (cellular phase) or None"""
+        """Name of the spot sign: "peaks", "cells" or None (no spots)."""
         return {1: "peaks", -1: "cells"}.get(self.spot_sign)
 
 
@@ -227,7 +229,7 @@ class Oscillons:
 
     @property
     def count(self) -> int:
-        """int: number of excitations"""
+        """int: Number of excitations."""
         return len(self.phases)
 
     def separations(self) -> np.ndarray:
@@ -288,7 +290,8 @@ def _field_data(field) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         from pde import CartesianGrid
 
         if not isinstance(grid, CartesianGrid):
-            msg = f"Field must be defined on a CartesianGrid, not {grid.__class__.__name__}"
+            name = grid.__class__.__name__
+            msg = f"Field must be defined on a CartesianGrid, not {name}"
             raise ValueError(msg)
         if not all(grid.periodic):
             msg = "Field must be defined on a grid that is periodic along all axes"
@@ -751,14 +754,14 @@ def _is_chain(points: np.ndarray, phases: np.ndarray) -> bool:
 
 # --- temporal period ----------------------------------------------------------------
 def period(states: Sequence, *, rtol: float = 0.1) -> int | None:
-    """Temporal period of a sequence of consecutive states.
+    r"""Temporal period of a sequence of consecutive states.
 
-    With states :math:`s_0, \\dots, s_{m-1}` at consecutive steps and
-    :math:`\\Delta_p(n) = \\max|s_{n+p} - s_n|`, the period is the smallest
-    :math:`p \\in \\{1, 2, 4\\}` for which
-    :math:`\\max_n \\Delta_p(n) \\le \\mathrm{rtol} \\max_n \\Delta_1(n)`, both maxima
-    taken over the last window :math:`n = m-2p, \\dots, m-1-p` (p comparisons, one per
-    phase of the cycle; fewer if the sequence is shorter). Since :math:`\\Delta_1`
+    With states :math:`s_0, \dots, s_{m-1}` at consecutive steps and
+    :math:`\Delta_p(n) = \max|s_{n+p} - s_n|`, the period is the smallest
+    :math:`p \in \{1, 2, 4\}` for which
+    :math:`\max_n \Delta_p(n) \le \mathrm{rtol} \max_n \Delta_1(n)`, both maxima
+    taken over the last window :math:`n = m-2p, \dots, m-1-p` (p comparisons, one per
+    phase of the cycle; fewer if the sequence is shorter). Since :math:`\Delta_1`
     cannot be small against itself, p = 1 is returned when the sequence is static: the
     change per step is below :data:`STATIC_ATOL` times the largest magnitude.
 

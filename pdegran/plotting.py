@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.colors import LightSource
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -90,16 +91,22 @@ def perspective(
         xx, yy = np.meshgrid(*field.grid.axes_coords, indexing="ij")
         step = max(1, int(np.ceil(max(field.data.shape) / max_points)))
         part = (slice(None, None, step),) * 2
+        z = field.data[part]
+        # shading from one light makes the relief readable, as in the paper's figures
+        shaded = LightSource(azdeg=315, altdeg=40).shade(
+            z, cmap=plt.get_cmap("gray"), vmin=0, vmax=top, blend_mode="soft"
+        )
         ax.plot_surface(
             xx[part],
             yy[part],
-            field.data[part],
-            cmap="gray",
+            z,
+            facecolors=shaded,
             linewidth=0,
             antialiased=False,
-            vmin=0,
-            vmax=top,
+            shade=False,
         )
+        ax.set_box_aspect((1, 1, 0.4))
+        ax.view_init(elev=40, azim=-60)
         ax.set_zlim(0, top)
         ax.set_axis_off()
         if titles is not None:

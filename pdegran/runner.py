@@ -100,7 +100,7 @@ def run_scene(
             {
                 "t": t,
                 "after": _previous_condition(eq, t),
-                **_native(dataclasses.asdict(classify(f))),
+                **_classification(f),
             }
             for t, f in pair
         ],
@@ -131,6 +131,8 @@ def _phase_title(eq, t: float) -> str:
     return f"t = {t:g}, after alpha = {cond['alpha']:g}, eps = {cond['epsilon']:g}"
 
 
-def _native(values: dict[str, Any]) -> dict[str, Any]:
-    """JSON-native copies of NumPy scalars in `values`."""
+def _classification(field: pde.ScalarField) -> dict[str, Any]:
+    """The verdict of :func:`~pdegran.analysis.classify` as JSON-native values."""
+    result = classify(field)
+    values = dataclasses.asdict(result) | {"phase": result.phase}
     return {k: v.item() if hasattr(v, "item") else v for k, v in values.items()}

@@ -156,7 +156,7 @@ def test_classify_plane_waves(shape, lengths, n, sign, kind, phase, rng):
     grid = _grid(shape, lengths)
     for _ in range(3):
         wavelength = rng.uniform(8, 16) * grid.discretization[0]
-        field, ks = _waves(grid, n, wavelength, rng, sign=sign)
+        field, _ = _waves(grid, n, wavelength, rng, sign=sign)
         result = classify(10 + 3 * field)
         assert result.kind == kind
         assert result.coverage > 0.9
@@ -256,17 +256,21 @@ def test_classify_speed(rng):
 
 
 # --- real pattern-forming equations -------------------------------------------------
-def _swift_hohenberg(delta, rate, seed):
-    """Swift-Hohenberg run with eight critical wavelengths across a 48^2 box."""
-    length = 8 * 2 * np.pi
-    grid = pde.CartesianGrid([[0, length], [0, length]], 48, periodic=True)
+def _swift_hohenberg(delta, rate, t_range, seed):
+    """Swift-Hohenberg run on a 48^2 grid in a box that fits a hexagonal lattice.
+
+    The box holds eight critical wavelengths along x and seven rows of hexagons along
+    y, so a perfect hexagon lattice (wave number 1) is commensurate with it.
+    """
+    lengths = [16 * np.pi, 28 * np.pi / np.sqrt(3)]
+    grid = pde.CartesianGrid([[0, length] for length in lengths], 48, periodic=True)
     state = pde.ScalarField.random_normal(
         grid, std=0.1, rng=np.random.default_rng(seed)
     )
     eq = pde.SwiftHohenbergPDE(rate=rate, kc2=1, delta=delta)
     return eq.solve(
         state,
-        t_range=100,
+        t_range=t_range,
         dt=0.05,
         solver="euler",
         adaptive=True,
@@ -276,11 +280,13 @@ def _swift_hohenberg(delta, rate, seed):
 
 
 @pytest.mark.parametrize(
-    ("delta", "rate", "kind"), [(0.0, 0.3, "stripes"), (1.0, 0.1, "hexagons")]
+    ("delta", "rate", "t_range", "kind"),
+    [(0.0, 0.3, 100, "stripes"), (1.0, 0.1, 200, "hexagons")],
 )
-def test_swift_hohenberg(delta, rate, kind, rng):
+def test_swift_hohenberg(delta, rate, t_range, kind, rng):
     """Swift-Hohenberg gives stripes without and hexagons with a quadratic term."""
-    result = classify(_swift_hohenberg(delta, rate, int(rng.integers(2**31))))
+    seed = int(rng.integers(2**31))
+    result = classify(_swift_hohenberg(delta, rate, t_range, seed))
     assert result.kind == kind
     assert result.wavelength == pytest.approx(2 * np.pi, rel=0.05)
     if kind == "hexagons":

@@ -1,0 +1,121 @@
+"""The command line: each subcommand, its files, and its errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pde
+import pytest
+
+from pdegran import plotting
+from pdegran.cli import main
+from pdegran.scenes import registered_scenes
+
+
+def test_scenes_lists_each_scene(capsys):
+    """One line per registered scene."""
+    assert main(["scenes"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == len(registered_scenes())
+    assert any(line.startswith("hexagons") for line in lines)
+
+
+def test_module_entry_point_runs():
+    """``python -m pdegran`` is the same command."""
+    out = subprocess.run(
+        [sys.executable, "-m", "pdegran", "--help"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    assert "epsilon=-3" in out
+
+
+@pytest.mark.slow
+def test_run_writes_results_that_read_back(tmp_path, capsys):
+    """HDF5 trajectory, two PNGs, a summary and a movie of one phase."""
+    out = tmp_path / "hex"
+    argv = [
+        "run",
+        "hexagons",
+        "--steps",
+        "40",
+        "--size",
+        "32",
+        "--seed",
+        "2",
+        "--set",
+        "radius=3",
+        "--set",
+        "conditions.0.epsilon=-2.5",
+        "--out",
+        str(out),
+        "--movie",
+        "--no-progress",
+    ]
+    assert main(argv) == 0
+    assert "results in" in capsys.readouterr().out
+    storage = pde.FileStorage(out / "trajectory.h5", write_mode="read_only")
+    assert storage.times[-1] == 40
+    assert storage.info["solver"]["model"]["conditions"][0]["epsilon"] == -2.5
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["steps"] == 40
+    assert [p["t"] for p in summary["phases"]] == [39, 40]
+    assert summary["phases"][0]["after"] == {"alpha": 5.0, "epsilon": -2.5}
+    assert summary["mass_drift"] < 1e-12
+    np.testing.assert_array_equal(storage[-1].data.shape, (32, 32))
+    for name in ("shadowgraph.png", "perspective.png", "movie.mp4"):
+        assert (out / name).stat().st_size > 1000
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["run", "no-such-scene"], "Unknown scene"),
+        (["run", "squares", "--set", "foo=1"], "Unknown parameter 'foo'"),
+        (["run", "squares", "--set", "alpha=-1"], "alpha must be > 0"),
+        (["run", "squares", "--set", "alpha"], "expected KEY=VALUE"),
+        (["run", "squares", "--set", "alpha=abc"], "must be a number"),
+        (["run", "squares", "--steps", "-3"], "positive integer"),
+        (["run", "squares", "--size", "8"], "does not fit the grid"),
+        (["run", "squares", "--set", "epsilon=-400"], "epsilon is too negative"),
+        (["frobnicate"], "invalid choice"),
+    ],
+)
+def test_errors_print_one_line_and_exit_2(tmp_path, capsys, argv, message):
+    """Bad arguments: one clear line on stderr, status 2, nothing written."""
+    out = tmp_path / "out"
+    with pytest.raises(SystemExit) as exc:
+        main([*argv, "--out", str(out)] if argv[0] == "run" else argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err
+    assert len(err.splitlines()) == 1
+    assert not out.exists()
+
+
+def test_movie_without_ffmpeg_fails_before_running(tmp_path, capsys, monkeypatch):
+    """No ffmpeg anywhere: --movie stops at once with a hint, writing nothing."""
+    import matplotlib as mpl
+
+    monkeypatch.setitem(mpl.rcParams, "animation.ffmpeg_path", "no-such-ffmpeg")
+    monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)  # as if not installed
+    out = tmp_path / "out"
+    with pytest.raises(SystemExit) as exc:
+        main(["run", "squares", "--movie", "--out", str(out)])
+    assert exc.value.code == 2
+    assert "imageio-ffmpeg" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_ffmpeg_falls_back_to_the_wheel(monkeypatch):
+    """Without ffmpeg on the PATH the imageio-ffmpeg binary is used."""
+    import matplotlib as mpl
+
+    monkeypatch.setitem(mpl.rcParams, "animation.ffmpeg_path", "no-such-ffmpeg")
+    path = plotting.ensure_ffmpeg()
+    assert "imageio_ffmpeg" in path
+    assert mpl.rcParams["animation.ffmpeg_path"] == path
