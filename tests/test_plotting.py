@@ -38,6 +38,7 @@ def test_perspective_writes_file(fields, tmp_path):
 def test_movie_of_a_storage(fields, tmp_path):
     """An MP4 through py-pde's movie writer with a real ffmpeg."""
     storage = pde.MemoryStorage()
+    storage.start_writing(fields[0])
     for t, field in enumerate(fields * 2):
         storage.append(field, t)
     path = tmp_path / "m.mp4"
