@@ -15,15 +15,17 @@ from pdegran.plotting import shadowgraph
 
 runs = {}
 
-# Swift-Hohenberg: wavelength 2 pi / sqrt(kc2) = 2 pi
-sh_grid = pde.CartesianGrid([[0, 16 * np.pi], [0, 16 * np.pi]], 64, periodic=True)
-sh_state = pde.ScalarField.random_uniform(
-    sh_grid, -0.1, 0.1, rng=np.random.default_rng(0)
-)
-for delta in (0.0, 1.0):
-    eq = pde.SwiftHohenbergPDE(rate=0.3, kc2=1, delta=delta)
-    tracker = pdegran.trackers.PatternTracker(interrupts=50)
-    result = eq.solve(sh_state, t_range=200, dt=0.05, tracker=tracker)
+# Swift-Hohenberg: wavelength 2 pi / sqrt(kc2) = 2 pi; the box fits 8 wavelengths
+# along x and 7 rows of hexagons along y
+lengths = [16 * np.pi, 28 * np.pi / np.sqrt(3)]
+sh_grid = pde.CartesianGrid([[0, length] for length in lengths], 48, periodic=True)
+sh_state = pde.ScalarField.random_normal(sh_grid, std=0.1, rng=np.random.default_rng(0))
+for delta, rate, t_end in [(0.0, 0.3, 100), (1.0, 0.1, 200)]:
+    eq = pde.SwiftHohenbergPDE(rate=rate, kc2=1, delta=delta)
+    tracker = pdegran.trackers.PatternTracker(interrupts=t_end / 4)
+    result = eq.solve(
+        sh_state, t_range=t_end, dt=0.05, solver="euler", adaptive=True, tracker=tracker
+    )
     runs[f"Swift-Hohenberg, delta={delta:g}"] = (result, tracker.kinds[-1])
 
 # granular map: stripes, and hexagons from alternating conditions
