@@ -45,12 +45,33 @@ class NoisyFlat:
 
 
 @dataclass(frozen=True)
-class PatchOf:
-    """A patch cut from the pattern that another scene grows, on a flat background.
+class FinalStateOf:
+    """The final state of another scene, run on the same grid with the same seed.
 
-    The source scene runs on the same grid with the same seed for `steps` steps; the
-    patch is cut around its highest density peak (or its deepest cell) with a Gaussian
-    window of standard deviation `width`, background = the pattern's mean.
+    A scene that starts from it continues the source's condition cycle when the
+    source runs an even number of steps (both start with ``conditions[0]``).
+    """
+
+    source: str
+    """str: name of the scene to run"""
+    steps: int | None = None
+    """int: steps of the source run; the source scene's own by default"""
+
+    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
+        """The density on `grid` for this seed."""
+        source = get_scene(self.source)
+        steps = source.steps if self.steps is None else self.steps
+        state = source.initial.make(grid, seed)
+        return source.make_equation().solve(state, t_range=steps, tracker=None)
+
+
+@dataclass(frozen=True)
+class PatchOf:
+    """A patch cut from the pattern of another scene, on a flat background.
+
+    The source scene runs on the same grid with the same seed; the patch is cut with a
+    Gaussian window of standard deviation `width` around the source's highest density
+    (``center="peak"``) or its lowest (``center="cell"``), on the pattern's mean.
     """
 
     source: str
@@ -61,17 +82,15 @@ class PatchOf:
     """int: steps of the source run; the source scene's own by default"""
     center: str = "peak"
     """str: "peak" centres the patch on the highest density, "cell" on the lowest"""
-    alpha: float | None = None
-    """float: alpha of the source run, if other than the source scene's"""
+
+    def __post_init__(self) -> None:
+        if self.center not in {"peak", "cell"}:
+            msg = f"center must be 'peak' or 'cell', not {self.center!r}"
+            raise ValueError(msg)
 
     def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
         """The density on `grid` for this seed."""
-        source = get_scene(self.source)
-        if self.alpha is not None:
-            source = source.with_overrides(alpha=self.alpha)
-        steps = source.steps if self.steps is None else self.steps
-        eq = source.make_equation()
-        pattern = eq.solve(source.initial.make(grid, seed), t_range=steps, tracker=None)
+        pattern = FinalStateOf(self.source, self.steps).make(grid, seed)
         pick = np.argmax if self.center == "peak" else np.argmin
         index = np.unravel_index(pick(pattern.data), pattern.data.shape)
         return cut_patch(pattern, width=self.width, center=grid.cell_coords[index])
@@ -253,11 +272,14 @@ register_scene(
     Scene(
         name="squares",
         figure="Fig. 2a/3a",
-        description="f/2 squares from a flat layer at high mobility (alpha 3, eps -3)",
+        description=(
+            "f/2 squares from a flat layer at high mobility (alpha 3, eps -3); 64^2 "
+            "holds four wavelengths, enough for 10 of 10 seeds to give squares by step "
+            "100 (the paper: 128^2)"
+        ),
         conditions=(Condition(alpha=3, epsilon=-3),),
         steps=100,
         size=64,
-        quick_size=48,
         expected="squares",
         trackers=("mobility",),
     )
@@ -266,10 +288,14 @@ register_scene(
     Scene(
         name="stripes",
         figure="Fig. 2b/3b",
-        description="f/2 labyrinthine stripes at low mobility (alpha 11, eps +3)",
+        description=(
+            "f/2 labyrinthine stripes at low mobility (alpha 11, eps +3); 96^2 is the "
+            "smallest grid where they are labyrinthine, on 48^2 they are straight but "
+            "still stripes"
+        ),
         conditions=(Condition(alpha=11, epsilon=3),),
         steps=200,
-        size=64,
+        size=96,
         quick_size=48,
         expected="stripes",
         trackers=("mobility",),
@@ -280,14 +306,71 @@ register_scene(
         name="hexagons",
         figure="Figs. 5-6",
         description=(
-            "hexagons from alternating high (5, -3) and low (5, +3) mobility: peak phase "
-            "after the eps = -3 step, cellular phase after the eps = +3 step"
+            "hexagons from alternating high (5, -3) and low (5, +3) mobility: the peak "
+            "phase after the eps = -3 step, the cellular phase after eps = +3; 56^2 "
+            "fits the lattice (10 of 10 seeds), 48^2 and 64^2 sometimes freeze "
+            "disordered"
         ),
         conditions=(HIGH_MOBILITY, LOW_MOBILITY),
         steps=200,
-        size=64,
-        quick_size=48,
+        size=56,
         expected="hexagons",
         trackers=("phases",),
+    )
+)
+register_scene(
+    Scene(
+        name="localized-hexagons",
+        figure="Fig. 7",
+        description=(
+            "a localized hexagonal structure (a peak with a ring of about six) that "
+            "stays, at alpha 1.1 alternating eps -3/+3 as in the paper, cut from a "
+            "400-step hexagon run with a Gaussian window (sigma 10) around a cell of "
+            "the cellular phase; narrower windows (sigma <= 7) decay, much wider ones "
+            "invade; 64^2 is the smallest grid that isolates it"
+        ),
+        conditions=(Condition(alpha=1.1, epsilon=-3), Condition(alpha=1.1, epsilon=3)),
+        steps=500,
+        size=64,
+        seed=0,
+        expected="localized",
+        trackers=("phases",),
+        initial=PatchOf("hexagons", width=10.0, steps=400, center="cell"),
+    )
+)
+register_scene(
+    Scene(
+        name="nucleation",
+        figure="Fig. 8",
+        description=(
+            "growth of the localized hexagonal structure of 'localized-hexagons' with "
+            "alpha raised from 1.1 to 1.5: new oscillons of the same phase nucleate on "
+            "the hexagonal lattice, shell by shell, until hexagons fill the 64^2 "
+            "domain"
+        ),
+        conditions=(Condition(alpha=1.5, epsilon=-3), Condition(alpha=1.5, epsilon=3)),
+        steps=30,
+        size=64,
+        expected="hexagons",
+        grows=True,
+        trackers=("phases",),
+        initial=FinalStateOf("localized-hexagons"),
+    )
+)
+register_scene(
+    Scene(
+        name="oscillon-chain",
+        figure="Sec. III",
+        description=(
+            "a localized chain of period-2 oscillons in the hysteresis band of a "
+            "single high-mobility condition (alpha 0.40, eps -3), cut from squares "
+            "with a narrow window (sigma 4) around a cell; it stays for seeds 0, 1 and "
+            "3, decays for 2 and 4; single oscillons and dipoles were not found"
+        ),
+        conditions=(Condition(alpha=0.40, epsilon=-3),),
+        steps=1000,
+        size=64,
+        expected="localized",
+        initial=PatchOf("squares", width=4.0, steps=200, center="cell"),
     )
 )

@@ -42,7 +42,7 @@ def test_scene_shows_its_result(name):
 
 def test_hexagon_scene_alternates_peak_and_cellular_phase():
     """After the eps = -3 step the peaks, after eps = +3 the cells (Fig. 5)."""
-    scene = get_scene("hexagons").with_overrides(size=get_scene("hexagons").quick_size)
+    scene = get_scene("hexagons")
     state, eq = scene.create()
     after_high = eq.solve(state, t_range=scene.steps + 1, tracker=None)  # odd t
     after_low = eq.solve(

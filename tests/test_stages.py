@@ -26,7 +26,7 @@ def test_diffusion_agrees_with_py_pde_diffusion_equation(rng):
     grid = pde.CartesianGrid([[0, 32], [0, 32]], 32, periodic=True)
     field = pde.ScalarField.random_normal(grid, rng=rng).smooth(2) + 5
     expected = pde.DiffusionPDE(diffusivity=0.5).solve(
-        field, t_range=1, dt=1e-3, tracker=None, solver="euler"
+        field, t_range=1, dt=1e-3, tracker=None, solver="euler", backend="numpy"
     )
     out = pdegran.diffuse(field.data, diffusion=0.5)
     # py-pde uses second-order finite differences; the smoothed field is well resolved
