@@ -88,6 +88,7 @@ def cut_patch(
     width: float,
     center: tuple[float, float] | None = None,
     background: float | None = None,
+    recenter: bool = True,
 ) -> ScalarField:
     """A patch of `pattern` on a flat background, cut with a Gaussian window.
 
@@ -100,15 +101,23 @@ def cut_patch(
         width (float): Standard deviation of the window, in length units
         center (tuple, optional): Centre of the patch; the grid's centre by default
         background (float, optional): Density outside; the pattern's mean by default
+        recenter (bool): Whether to shift the pattern periodically (by whole cells) so
+            that the patch lies in the middle of the grid, where figures show it whole
 
     Returns:
         :class:`~pde.fields.ScalarField`: the density
     """
-    check_grid(pattern.grid)
+    grid = pattern.grid
+    check_grid(grid)
     width = check_finite_number(width, "width", minimum=0, strict=True)
     if background is None:
         background = float(pattern.data.mean())
     background = check_finite_number(background, "background", minimum=0)
-    window = np.exp(-(_distance(pattern.grid, center) ** 2) / (2 * width**2))
-    data = background + (pattern.data - background) * window
-    return ScalarField(pattern.grid, data, label="density")
+    data = pattern.data
+    if recenter and center is not None:
+        middle = np.array([(lower + upper) / 2 for lower, upper in grid.axes_bounds])
+        shift = np.round((middle - np.asarray(center)) / grid.discretization)
+        data = np.roll(data, shift.astype(int), axis=(0, 1))
+        center = center + shift * grid.discretization
+    window = np.exp(-(_distance(grid, center) ** 2) / (2 * width**2))
+    return ScalarField(grid, background + (data - background) * window, label="density")

@@ -7,6 +7,7 @@ import dataclasses
 import pytest
 
 import pdegran
+from pdegran import scenes
 from pdegran.analysis import classify
 from pdegran.scenes import (
     NoisyFlat,
@@ -102,11 +103,10 @@ def test_users_register_their_own_scene():
         assert get_scene("test-bump") is scene
         state, eq = scene.create()
         assert state.data.mean() == pytest.approx(5, abs=1e-3)
+        assert eq.conditions[0].alpha == 1
         with pytest.raises(ValueError, match="exists"):
             register_scene(scene)
         register_scene(dataclasses.replace(scene, steps=7), replace=True)
         assert get_scene("test-bump").steps == 7
     finally:
-        from pdegran import scenes
-
         scenes._SCENES.pop("test-bump")

@@ -23,8 +23,15 @@ sh_state = pde.ScalarField.random_normal(sh_grid, std=0.1, rng=np.random.default
 for delta, rate, t_end in [(0.0, 0.3, 100), (1.0, 0.1, 200)]:
     eq = pde.SwiftHohenbergPDE(rate=rate, kc2=1, delta=delta)
     tracker = pdegran.trackers.PatternTracker(interrupts=t_end / 4)
+    # the numpy backend: compiling with numba would take longer than this short run
     result = eq.solve(
-        sh_state, t_range=t_end, dt=0.05, solver="euler", adaptive=True, tracker=tracker
+        sh_state,
+        t_range=t_end,
+        dt=0.05,
+        solver="euler",
+        adaptive=True,
+        backend="numpy",
+        tracker=tracker,
     )
     runs[f"Swift-Hohenberg, delta={delta:g}"] = (result, tracker.kinds[-1])
 
