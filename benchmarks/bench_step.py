@@ -5,7 +5,9 @@ first stage (compilation excluded, reported separately), its throughput in pair-
 per second (one pair-visit = one site-neighbour pair in one pass; the kernel makes two
 passes, so a step visits 2 N K pairs), the time per pair-visit (constant when the cost
 grows as N K), the ratio of a full `eq.solve` step (both stages, no trackers) to the
-first stage alone, and the work memory of the stage in units of the grid's size. At
+first stage alone, the ratio of the full step to the two stages called directly (the
+cost of the solver's Python loop; a stepper compiled whole, e.g. with rocket-fft, could
+at most save the excess over 1), and the work memory of the stage in grid sizes. At
 128^2, R = 6 it also times the readable NumPy implementation (np.roll over the disc
 offsets) and prints the ratio. The machine is shared: trust ratios, not absolute times.
 
@@ -61,7 +63,7 @@ def measure(size: int, radius: float, repeats: int) -> dict:
     grid = pde.CartesianGrid([[0, size], [0, size]], size, periodic=True)
     eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=radius)
     state = pde.ScalarField(grid, density)
-    steps = 20 * number
+    steps = max(20, round(0.5 / first))  # about half a second: set-up is amortised
     eq.solve(state, t_range=1, tracker=None)  # warm-up of the solver's set-up
     full = (
         median_time(
@@ -78,6 +80,7 @@ def measure(size: int, radius: float, repeats: int) -> dict:
         "first": first,
         "second": second,
         "full": full,
+        "loop": full / (first + second),
         "throughput": pair_visits / first,
         "ns_per_pair": first / pair_visits * 1e9,
         "work_arrays": work / density.nbytes,
@@ -103,7 +106,7 @@ def main() -> None:
 
     header = (
         f"{'grid':>8} {'R':>4} {'K':>4} {'stage 1':>10} {'stage 2':>10} "
-        f"{'full step':>10} {'full/st1':>8} {'pairs/s':>9} {'ns/pair':>8} "
+        f"{'full step':>10} {'full/st1':>8} {'loop':>6} {'pairs/s':>9} {'ns/pair':>8} "
         f"{'work/grid':>9}"
     )
     print(header)
@@ -115,7 +118,8 @@ def main() -> None:
             print(
                 f"{size:>5}^2 {radius:>4g} {r['K']:>4} {r['first'] * 1e3:>8.3f}ms "
                 f"{r['second'] * 1e3:>8.3f}ms {r['full'] * 1e3:>8.3f}ms "
-                f"{r['full'] / r['first']:>8.2f} {r['throughput']:>9.2e} "
+                f"{r['full'] / r['first']:>8.2f} "
+                f"{r['loop']:>6.2f} {r['throughput']:>9.2e} "
                 f"{r['ns_per_pair']:>8.3f} {r['work_arrays']:>9.2f}"
             )
 
