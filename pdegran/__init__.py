@@ -9,10 +9,10 @@ its trackers (``"phases"``, ``"mass"``, ``"pattern"``, ``"periodic_state"``,
 
 from __future__ import annotations
 
-from . import analysis, trackers
+from . import analysis, scenes, trackers
 from .condition import Condition
 from .functions import paper_mobility, paper_slope
-from .initial import initial_state
+from .initial import cut_patch, gaussian_bump, initial_state
 from .model import GranularPDE
 from .solver import GranularMapSolver
 from .stages import case2_fraction, diffuse, transfer
@@ -25,10 +25,13 @@ __all__ = [
     "GranularPDE",
     "analysis",
     "case2_fraction",
+    "cut_patch",
     "diffuse",
+    "gaussian_bump",
     "initial_state",
     "paper_mobility",
     "paper_slope",
+    "scenes",
     "trackers",
     "transfer",
 ]

@@ -79,10 +79,16 @@ def test_memory_storage_data_tracker_and_progress(state):
 
 @pytest.mark.parametrize(
     "interrupts",
-    [3, [0, 2, 7, 19], "0:00:01", pde.LogarithmicInterrupts(1, 2)],
+    [
+        3,
+        [0, 2, 7, 19],
+        "0:00:01",
+        pde.LogarithmicInterrupts(1, 2),
+        pde.GeometricInterrupts(1, 2),
+    ],
 )
 def test_interrupts_of_every_kind(state, interrupts):
-    """Constant, fixed, real-time and logarithmic interrupts land on whole steps."""
+    """Constant, fixed, real-time, logarithmic and geometric interrupts work."""
     eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=4)
     storage = pde.MemoryStorage()
     eq.solve(state, t_range=20, tracker=storage.tracker(interrupts))

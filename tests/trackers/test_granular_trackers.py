@@ -180,3 +180,27 @@ def test_mobility_tracker_without_model_explains(small_state):
     """Under another PDE it asks for the model."""
     with pytest.raises(ValueError, match="needs the model"):
         pde.DiffusionPDE().solve(small_state, t_range=1, dt=0.1, tracker="mobility")
+
+
+def test_trackers_work_with_py_pde_solvers_on_swift_hohenberg():
+    """Under py-pde's own solver the pattern and phase trackers work unchanged."""
+    lengths = [16 * np.pi, 28 * np.pi / np.sqrt(3)]  # 8 wavelengths 2 pi along x
+    grid = pde.CartesianGrid([[0, length] for length in lengths], 48, periodic=True)
+    state = pde.ScalarField.random_normal(grid, std=0.1, rng=np.random.default_rng(1))
+    eq = pde.SwiftHohenbergPDE(rate=0.3, kc2=1, delta=0)
+    pattern = PatternTracker(interrupts=40)
+    phases = PhaseSnapshotTracker(interrupts=40)
+    eq.solve(
+        state,
+        t_range=120,
+        dt=0.05,
+        solver="euler",
+        adaptive=True,
+        backend="numpy",
+        tracker=[pattern, phases],
+    )
+    assert pattern.kinds[0] != "stripes"
+    assert pattern.kinds[-1] == "stripes"
+    even, odd = phases.storages
+    np.testing.assert_allclose(even.times, [0, 50, 100])  # 101 lies past the end
+    np.testing.assert_allclose(odd.times, [1, 51])
