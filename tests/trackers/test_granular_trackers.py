@@ -188,11 +188,11 @@ def test_trackers_work_with_py_pde_solvers_on_swift_hohenberg():
     grid = pde.CartesianGrid([[0, length] for length in lengths], 48, periodic=True)
     state = pde.ScalarField.random_normal(grid, std=0.1, rng=np.random.default_rng(1))
     eq = pde.SwiftHohenbergPDE(rate=0.3, kc2=1, delta=0)
-    pattern = PatternTracker(interrupts=40)
-    phases = PhaseSnapshotTracker(interrupts=40)
+    pattern = PatternTracker(interrupts=50)
+    phases = PhaseSnapshotTracker(interrupts=50)
     eq.solve(
         state,
-        t_range=120,
+        t_range=100,
         dt=0.05,
         solver="euler",
         adaptive=True,
