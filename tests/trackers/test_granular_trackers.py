@@ -114,7 +114,14 @@ def test_mass_tracker_stops_a_leaking_run(small_state):
     """A process that loses mass is stopped with the drift in the message."""
     eq = pde.PDE({"c": "-0.01 * c"})  # decays: mass is lost
     tracker = MassTracker(interrupts=0.5, rtol=1e-3)
-    _, info = eq.solve(small_state, t_range=10, dt=0.01, tracker=tracker, ret_info=True)
+    _, info = eq.solve(
+        small_state,
+        t_range=10,
+        dt=0.01,
+        tracker=tracker,
+        backend="numpy",
+        ret_info=True,
+    )
     assert "Mass is not conserved" in info["controller"]["stop_reason"]
     assert info["controller"]["t_final"] < 1
 
