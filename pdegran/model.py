@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -16,6 +17,31 @@ if TYPE_CHECKING:
     from collections.abc import Callable
 
     from pde import ScalarField
+
+
+def step_index(t: float) -> int:
+    """The collision number n of time `t` (rounding halves up, unlike :func:`round`).
+
+    Args:
+        t (float): Time in collisions
+
+    Returns:
+        int: n, so that the step from t starts with ``conditions[n % len(conditions)]``
+    """
+    return math.floor(t + 0.5)
+
+
+def check_time_range(t_range) -> None:
+    """Refuse a time range that does not start and end at whole collisions."""
+    bounds = t_range if isinstance(t_range, (tuple, list)) else (0, t_range)
+    for t in bounds:
+        if not math.isfinite(t) or t != step_index(t):
+            msg = (
+                f"t_range must hold whole numbers of collisions, not {t_range!r}: "
+                "time counts layer-plate collisions, one step per unit"
+            )
+            raise ValueError(msg)
+
 
 MAP_ONLY_MESSAGE = (
     "GranularPDE is a map from one layer-plate collision to the next, not a "
@@ -98,7 +124,7 @@ class GranularPDE(PDEBase):
 
     def condition_at(self, t: float) -> Condition:
         """The condition of the step that starts at time `t`."""
-        return self.conditions[round(t) % len(self.conditions)]
+        return self.conditions[step_index(t) % len(self.conditions)]
 
     @property
     def parameters(self) -> dict[str, Any]:
@@ -174,6 +200,7 @@ class GranularPDE(PDEBase):
         from .solver import GranularMapSolver, check_time_step
 
         check_time_step(dt)
+        check_time_range(t_range)
         solver_class = solver
         if isinstance(solver, str):
             solver_class = GranularMapSolver._subclasses.get(solver)
@@ -183,19 +210,21 @@ class GranularPDE(PDEBase):
         ):
             msg = f"GranularPDE cannot use solver {solver!r}. {MAP_ONLY_MESSAGE}"
             raise ValueError(msg)
+        # check before py-pde's trackers start (a storage would create its file)
+        self.make_stages(state)
         return super().solve(state, t_range, 1, tracker, solver=solver, **kwargs)
 
     def evolution_rate(self, state, t=0):
         """Not defined: the model is a map, see :meth:`solve`."""
-        raise TypeError(MAP_ONLY_MESSAGE)
+        raise ValueError(MAP_ONLY_MESSAGE)
 
     def make_pde_rhs(self, state, backend="auto"):
         """Not defined: the model is a map, see :meth:`solve`."""
-        raise TypeError(MAP_ONLY_MESSAGE)
+        raise ValueError(MAP_ONLY_MESSAGE)
 
     def make_evolution_rate(self, state, backend):
         """Not defined: the model is a map, see :meth:`solve`."""
-        raise TypeError(MAP_ONLY_MESSAGE)
+        raise ValueError(MAP_ONLY_MESSAGE)
 
 
 def _function_name(func: Callable) -> str:

@@ -10,10 +10,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import pde
+from pde.trackers.base import TrackerBase
 
 from .analysis import classify
 from .plotting import ensure_ffmpeg, movie, perspective, shadowgraph
 from .trackers import MassTracker, PhaseSnapshotTracker
+from .trackers._series import TrackedSeries, json_native
 
 if TYPE_CHECKING:
     from .scenes import Scene
@@ -38,7 +40,8 @@ def run_scene(
     Writes ``trajectory.h5`` (py-pde's :class:`~pde.FileStorage`), ``shadowgraph.png``
     and ``perspective.png`` of the last two states (both phases of an f/2 pattern),
     ``summary.json`` (parameters, classification of each phase, mass drift, Case-2
-    fraction, runtime) and, with `make_movie`, ``movie.mp4`` of the final phase.
+    fraction, runtime), ``NAME.json`` with the series of each tracker the scene names
+    (e.g. ``mobility.json``) and, with `make_movie`, ``movie.mp4`` of the final phase.
     Everything is checked before the directory is created, so bad input writes nothing.
 
     Args:
@@ -65,6 +68,9 @@ def run_scene(
     frames = PhaseSnapshotTracker(max(2, steps // MOVIE_FRAMES)) if make_movie else None
     if frames is not None:
         trackers.append(frames)
+    # the scene's own trackers (by name); their series go to NAME.json
+    extra = [TrackerBase.from_data(name) for name in scene.trackers]
+    trackers += extra
     if progress:
         trackers.append("progress")
 
@@ -110,7 +116,10 @@ def run_scene(
         "runtime_s": runtime,
         "stop_reason": info["controller"]["stop_reason"],
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    for tracker in extra:
+        if isinstance(tracker, TrackedSeries):
+            tracker.to_file(out / f"{tracker.name}.json")
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False))
     _logger.info("Wrote results of scene %s to %s", scene.name, out)
     return summary
 
@@ -135,4 +144,4 @@ def _classification(field: pde.ScalarField) -> dict[str, Any]:
     """The verdict of :func:`~pdegran.analysis.classify` as JSON-native values."""
     result = classify(field)
     values = dataclasses.asdict(result) | {"phase": result.phase}
-    return {k: v.item() if hasattr(v, "item") else v for k, v in values.items()}
+    return {key: json_native(value) for key, value in values.items()}

@@ -12,7 +12,6 @@ a `quick_size` still show it on that smaller grid, which the tests use.
 from __future__ import annotations
 
 import dataclasses
-import logging
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -26,8 +25,6 @@ from .validation import check_finite_number
 
 if TYPE_CHECKING:
     from pde import ScalarField
-
-_logger = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -173,27 +170,23 @@ class Scene:
 
     def _override(self, key: str, value: Any) -> Scene:
         """A copy with one parameter changed."""
-        condition_fields = {f.name for f in dataclasses.fields(Condition)}
-        if key in condition_fields:  # every condition
+        if key in SETTABLE_FIELDS:  # the scene's own, e.g. R for conditions without one
+            return dataclasses.replace(self, **{key: _check_field(key, value)})
+        if key in CONDITION_FIELDS:  # every condition
             conditions = tuple(
                 dataclasses.replace(cond, **{key: value}) for cond in self.conditions
             )
             return dataclasses.replace(self, conditions=conditions)
         parts = key.split(".")
-        if (
-            len(parts) == 3
-            and parts[0] == "conditions"
-            and parts[2] in condition_fields
-        ):
+        per_condition = {field.name for field in dataclasses.fields(Condition)}
+        if len(parts) == 3 and parts[0] == "conditions" and parts[2] in per_condition:
             index = _condition_index(parts[1], len(self.conditions))
             conditions = list(self.conditions)
             conditions[index] = dataclasses.replace(
                 conditions[index], **{parts[2]: value}
             )
             return dataclasses.replace(self, conditions=tuple(conditions))
-        if key in SETTABLE_FIELDS:
-            return dataclasses.replace(self, **{key: _check_field(key, value)})
-        known = [*sorted(SETTABLE_FIELDS | condition_fields), "conditions.<i>.<field>"]
+        known = [*sorted(SETTABLE_FIELDS | CONDITION_FIELDS), "conditions.<i>.<field>"]
         msg = f"Unknown parameter {key!r}; known: {', '.join(known)}"
         raise ValueError(msg)
 
@@ -205,6 +198,9 @@ class Scene:
 SETTABLE_FIELDS = {"steps", "size", "spacing", "radius", "diffusion", "c", "seed"}
 """set: scene fields that :meth:`Scene.with_overrides` may change"""
 INTEGER_FIELDS = {"steps", "size", "seed"}
+CONDITION_FIELDS = {"alpha", "epsilon"}
+"""set: condition fields that overrides set on every condition (or on one with
+``conditions.<i>.<field>``, which also reaches radius, diffusion and c)"""
 
 
 def _check_field(key: str, value: Any) -> Any:
@@ -315,7 +311,7 @@ register_scene(
         steps=200,
         size=56,
         expected="hexagons",
-        trackers=("phases",),
+        trackers=("pattern",),
     )
 )
 register_scene(
@@ -334,7 +330,7 @@ register_scene(
         size=64,
         seed=0,
         expected="localized",
-        trackers=("phases",),
+        trackers=("pattern",),
         initial=PatchOf("hexagons", width=10.0, steps=400, center="cell"),
     )
 )
@@ -353,7 +349,7 @@ register_scene(
         size=64,
         expected="hexagons",
         grows=True,
-        trackers=("phases",),
+        trackers=("pattern",),
         initial=FinalStateOf("localized-hexagons"),
     )
 )
@@ -371,6 +367,7 @@ register_scene(
         steps=1000,
         size=64,
         expected="localized",
+        trackers=("pattern",),
         initial=PatchOf("squares", width=4.0, steps=200, center="cell"),
     )
 )

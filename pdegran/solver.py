@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 from pde.solvers.base import SolverBase
 
-from .model import MAP_ONLY_MESSAGE, GranularPDE
+from .model import GranularPDE, step_index
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -66,7 +66,8 @@ class GranularMapSolver(SolverBase):
 
         Returns:
             Function ``stepper(state, t_start, t_end) -> t`` that updates the state
-            in place by ``round(t_end - t_start)`` steps (at least one)
+            in place from collision n = step_index(t_start) to step_index(t_end) (at
+            least one step) and returns the time reached
         """
         check_time_step(dt)
         stages = self.pde.make_stages(state)
@@ -80,21 +81,21 @@ class GranularMapSolver(SolverBase):
         def stepper(state: ScalarField, t_start: float, t_end: float) -> float:
             """Advance `state` by whole collisions."""
             data = state.data
-            steps = max(1, round(t_end - t_start))
-            first = round(t_start)
-            for n in range(first, first + steps):
+            first = step_index(t_start)
+            last = max(first + 1, step_index(t_end))
+            for n in range(first, last):
                 transfer, diffuse = stages[n % period]
                 case2 = transfer(data)
                 diffuse(data)
                 if not math.isfinite(data.sum()):
                     msg = f"The density became non-finite in the step n={n} -> {n + 1}"
                     raise FloatingPointError(msg)
-            info["steps"] += steps
+            info["steps"] += last - first
             info["case2_fraction"] = case2 / sites
-            logger.debug("Advanced %d steps to t=%g", steps, t_start + steps)
-            return t_start + steps
+            logger.debug("Advanced %d steps to t=%d", last - first, last)
+            return float(last)
 
         return stepper
 
 
-__all__ = ["MAP_ONLY_MESSAGE", "GranularMapSolver"]
+__all__ = ["GranularMapSolver"]

@@ -8,7 +8,6 @@ only calls them. The functions :func:`transfer`, :func:`diffuse` and
 
 from __future__ import annotations
 
-import logging
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -22,8 +21,6 @@ from .validation import check_density, check_disc, check_finite_number
 
 if TYPE_CHECKING:
     from collections.abc import Callable
-
-_logger = logging.getLogger(__name__)
 
 
 class TransferStage:
@@ -133,9 +130,15 @@ class DiffusionStage:
             density[...] = fft.irfft2(spectrum, s=self.shape)
 
 
-def _condition(alpha: float, epsilon: float, radius: float, c: float) -> Condition:
-    """A resolved condition from the functional API's arguments."""
-    return Condition(alpha=alpha, epsilon=epsilon, radius=radius, c=c)
+def _apply_transfer(density, dx, slope, mobility, **params) -> tuple[np.ndarray, int]:
+    """Check the arguments and run one transfer; return the result and Case-2 count."""
+    data = np.ascontiguousarray(check_density(density))
+    dx = check_finite_number(dx, "dx", minimum=0, strict=True)
+    stage = TransferStage(
+        data.shape, dx, Condition(**params), slope=slope, mobility=mobility
+    )
+    out = np.empty_like(data)
+    return out, stage(data, out)
 
 
 def transfer(
@@ -164,18 +167,8 @@ def transfer(
     Returns:
         :class:`~numpy.ndarray`: the density sigma'_{n+1}
     """
-    data = check_density(density)
-    dx = check_finite_number(dx, "dx", minimum=0, strict=True)
-    stage = TransferStage(
-        data.shape,
-        dx,
-        _condition(alpha, epsilon, radius, c),
-        slope=slope,
-        mobility=mobility,
-    )
-    out = np.empty_like(data)
-    stage(np.ascontiguousarray(data), out)
-    return out
+    params = {"alpha": alpha, "epsilon": epsilon, "radius": radius, "c": c}
+    return _apply_transfer(density, dx, slope, mobility, **params)[0]
 
 
 def diffuse(density: np.ndarray, *, diffusion: float, dx: float = 1.0) -> np.ndarray:
@@ -224,13 +217,6 @@ def case2_fraction(
     Returns:
         float: the fraction in [0, 1]
     """
-    data = check_density(density)
-    dx = check_finite_number(dx, "dx", minimum=0, strict=True)
-    stage = TransferStage(
-        data.shape,
-        dx,
-        _condition(alpha, epsilon, radius, c),
-        slope=slope,
-        mobility=mobility,
-    )
-    return stage(np.ascontiguousarray(data), np.empty_like(data)) / data.size
+    params = {"alpha": alpha, "epsilon": epsilon, "radius": radius, "c": c}
+    _, case2 = _apply_transfer(density, dx, slope, mobility, **params)
+    return case2 / np.size(density)

@@ -75,7 +75,11 @@ def check_density(data: np.ndarray) -> np.ndarray:
     Returns:
         :class:`~numpy.ndarray`: the data as a float array
     """
-    data = np.asarray(data, dtype=float)
+    data = np.asarray(data)
+    if not np.isrealobj(data) or data.dtype.kind not in "biuf":
+        msg = f"The density must be real numbers, not of type {data.dtype}"
+        raise ValueError(msg)
+    data = data.astype(float, copy=False)
     if data.ndim != 2:
         msg = f"The density must be a 2-D array, not of shape {data.shape}"
         raise ValueError(msg)

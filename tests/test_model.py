@@ -141,11 +141,38 @@ def test_evolution_rate_and_direct_solvers_explain(grid):
     """Calling py-pde's machinery directly gives the same explanation."""
     state = pdegran.initial_state(grid, seed=1)
     eq = pdegran.GranularPDE(alpha=3, epsilon=-3)
-    with pytest.raises(TypeError, match="not a differential equation"):
+    with pytest.raises(ValueError, match="not a differential equation"):
         eq.evolution_rate(state)
     controller = pde.Controller(pde.EulerSolver(eq), t_range=1, tracker=None)
-    with pytest.raises(TypeError, match="not a differential equation"):
+    with pytest.raises(ValueError, match="not a differential equation"):
         controller.run(state, dt=0.1)
+
+
+@pytest.mark.parametrize("t_range", [10.5, (0.5, 6.5), (0, np.inf)])
+def test_fractional_time_ranges_are_refused(grid, t_range):
+    """Time counts whole collisions; a half step has no meaning."""
+    state = pdegran.initial_state(grid, seed=1)
+    with pytest.raises(ValueError, match="whole numbers of collisions"):
+        pdegran.GranularPDE(alpha=3, epsilon=-3).solve(state, t_range=t_range)
+
+
+def test_bad_state_is_refused_before_storages_write(grid, tmp_path):
+    """Validation runs before py-pde's trackers start, so no file is left behind."""
+    state = pdegran.initial_state(grid, seed=1)
+    state.data[0, 0] = np.nan
+    path = tmp_path / "run.h5"
+    with pytest.raises(ValueError, match="non-finite"):
+        pdegran.GranularPDE(alpha=3, epsilon=-3).solve(
+            state, t_range=2, tracker=pde.FileStorage(path).tracker(1)
+        )
+    assert not path.exists()
+
+
+def test_complex_state_is_refused(grid):
+    """A complex density gets a clear error, not a numba typing error."""
+    state = pde.ScalarField(grid, 10 + 0j)
+    with pytest.raises(ValueError, match="real numbers"):
+        pdegran.GranularPDE(alpha=3, epsilon=-3).solve(state, t_range=1, tracker=None)
 
 
 @pytest.mark.parametrize("dt", [0.5, 2, 0.1])

@@ -96,6 +96,22 @@ def test_interrupts_of_every_kind(state, interrupts):
     assert all(float(t).is_integer() for t in storage.times)
 
 
+@pytest.mark.parametrize(
+    ("interrupts", "times"),
+    [(3, [0, 3, 6, 9, 12, 15, 18]), ([0, 2, 7, 19], [0, 2, 7, 19]), (2.5, None)],
+)
+def test_interrupt_times_and_result_do_not_depend_on_trackers(state, interrupts, times):
+    """Interrupts land on the requested steps; the final state is the same without."""
+    eq = pdegran.GranularPDE(conditions=HEXAGONS, radius=4)
+    storage = pde.MemoryStorage()
+    result = eq.solve(state, t_range=20, tracker=storage.tracker(interrupts))
+    if times is not None:
+        np.testing.assert_array_equal(storage.times, times)
+    np.testing.assert_array_equal(
+        result.data, eq.solve(state, t_range=20, tracker=None).data
+    )
+
+
 def test_steady_state_stops_on_period_two(state):
     """With interrupts=2 the steady-state tracker compares states two steps apart."""
     eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=4)
@@ -167,9 +183,9 @@ def test_mass_conserved_over_ten_thousand_steps():
     mass0 = state.data.sum()
     drift = max(abs(frame.data.sum() - mass0) / mass0 for frame in storage)
     assert drift <= 1e-12
-    final = storage[-1].data
-    assert final.std() > 1  # a pattern, so grains really moved
-    assert final.min() >= -1e-12 * final.max()
+    assert storage[-1].data.std() > 1  # a pattern, so grains really moved
+    for frame in storage:  # the FFT leaves at most round-off below zero
+        assert frame.data.min() >= -1e-12 * frame.data.max()
 
 
 def test_non_finite_state_stops_with_step(state):

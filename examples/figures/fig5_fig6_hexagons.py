@@ -3,8 +3,9 @@
 The step from t = n to n + 1 applies conditions[n % 2]: (alpha, eps) = (5, -3) at even
 n, (5, +3) at odd n. The state after the eps = -3 step is the peak phase (isolated
 maxima on a triangular lattice), after the eps = +3 step the cellular phase. A
-:class:`~pdegran.trackers.PhaseSnapshotTracker` keeps the two phases apart. 64 x 64 grid
-(about four hexagon cells across), 200 steps.
+:class:`~pdegran.trackers.PhaseSnapshotTracker` keeps the two phases apart. 56 x 56 grid
+(the hexagon lattice fits it; on 48^2 or 64^2 some seeds freeze disordered), 200
+steps.
 Writes ``fig5_shadowgraph.png`` and ``fig6_perspective.png``.
 """
 
@@ -14,7 +15,7 @@ import pdegran
 from pdegran.analysis import classify
 from pdegran.plotting import perspective, shadowgraph
 
-grid = pde.CartesianGrid([[0, 64], [0, 64]], [64, 64], periodic=True)
+grid = pde.CartesianGrid([[0, 56], [0, 56]], [56, 56], periodic=True)
 state = pdegran.initial_state(grid, mean=10, noise=1e-3, seed=0)
 high = pdegran.Condition(alpha=5, epsilon=-3)
 low = pdegran.Condition(alpha=5, epsilon=3)

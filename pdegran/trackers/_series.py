@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +31,7 @@ class TrackedSeries:
             self._clear_series()
         self._series["time"].append(float(t))
         for key, value in values.items():
-            self._series.setdefault(key, []).append(_native(value))
+            self._series.setdefault(key, []).append(value)
 
     @property
     def times(self) -> np.ndarray:
@@ -44,9 +45,9 @@ class TrackedSeries:
         return {key: np.array(values) for key, values in series.items()}
 
     def to_dict(self) -> dict[str, list]:
-        """The recorded values as lists of JSON-native values."""
+        """The recorded values as lists of JSON-native values (nan and inf as None)."""
         series = getattr(self, "_series", {"time": []})
-        return {key: list(values) for key, values in series.items()}
+        return {key: [json_native(v) for v in values] for key, values in series.items()}
 
     def to_file(self, filename: str | Path) -> None:
         """Write the recorded values to a ``.json`` or ``.npz`` file.
@@ -57,15 +58,16 @@ class TrackedSeries:
         """
         path = Path(filename)
         if path.suffix == ".json":
-            path.write_text(json.dumps(self.to_dict()))
+            path.write_text(json.dumps(self.to_dict(), allow_nan=False))
         elif path.suffix == ".npz":
             np.savez(path, **self.data)
         else:
             msg = f"Tracker data can be written to .json or .npz, not {path.name!r}"
             raise ValueError(msg)
 
-    def _write_file(self) -> None:
-        """Write the file the tracker was asked for, if any."""
+    def finalize(self, info: dict | None = None) -> None:
+        """Finish the tracker and write the file it was asked for, if any."""
+        super().finalize(info)
         if self.filename is not None:
             self.to_file(self.filename)
 
@@ -81,7 +83,11 @@ def read_tracker_data(filename: str | Path) -> dict[str, np.ndarray]:
     """
     path = Path(filename)
     if path.suffix == ".json":
-        return {k: np.array(v) for k, v in json.loads(path.read_text()).items()}
+        data = json.loads(path.read_text())  # None stands for nan or inf
+        return {
+            k: np.array([np.nan if v is None else v for v in values])
+            for k, values in data.items()
+        }
     if path.suffix == ".npz":
         with np.load(path) as data:
             return {key: data[key] for key in data.files}
@@ -89,6 +95,10 @@ def read_tracker_data(filename: str | Path) -> dict[str, np.ndarray]:
     raise ValueError(msg)
 
 
-def _native(value: Any) -> Any:
-    """A JSON-native version of a NumPy scalar (other values pass unchanged)."""
-    return value.item() if isinstance(value, np.generic) else value
+def json_native(value: Any) -> Any:
+    """`value` as JSON allows it: NumPy scalars as Python ones, nan and inf as None."""
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value

@@ -64,8 +64,3 @@ class MassTracker(TrackedSeries, MaterialConservationTracker):
                 f"(tolerance rtol={self.rtol:g}, atol={self.atol:g})"
             )
             raise StopIteration(msg) from None
-
-    def finalize(self, info: dict | None = None) -> None:
-        """Write the file, if one was asked for."""
-        super().finalize(info)
-        self._write_file()

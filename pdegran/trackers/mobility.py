@@ -9,6 +9,7 @@ from pde.trackers.base import TrackerBase
 
 from ..condition import Condition
 from ..functions import paper_mobility, paper_slope
+from ..model import step_index
 from ..stages import TransferStage
 from ..validation import check_grid
 from ._series import TrackedSeries
@@ -84,11 +85,6 @@ class MobilityTracker(TrackedSeries, TrackerBase):
 
     def handle(self, field: FieldBase, t: float) -> None:
         """Record the Case-2 fraction of the next step."""
-        stage = self._stages[round(t) % len(self._stages)]
+        stage = self._stages[step_index(t) % len(self._stages)]
         fraction = stage(field.data, self._out) / field.data.size
         self._record(t, case2_fraction=fraction)
-
-    def finalize(self, info: dict | None = None) -> None:
-        """Write the file, if one was asked for."""
-        super().finalize(info)
-        self._write_file()

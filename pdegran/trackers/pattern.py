@@ -73,8 +73,3 @@ class PatternTracker(TrackedSeries, TrackerBase):
             if len(recent) == 1 and result.kind != "flat":
                 msg = f"Pattern '{result.kind}' stable for {self.stop_after} checks"
                 raise FinishedSimulation(msg)
-
-    def finalize(self, info: dict | None = None) -> None:
-        """Write the file, if one was asked for."""
-        super().finalize(info)
-        self._write_file()

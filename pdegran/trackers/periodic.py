@@ -71,8 +71,3 @@ class PeriodicStateTracker(TrackedSeries, TrackerBase):
         if self.stop and self.period is not None:
             msg = f"State is periodic with period {self.period}"
             raise FinishedSimulation(msg)
-
-    def finalize(self, info: dict | None = None) -> None:
-        """Write the file, if one was asked for."""
-        super().finalize(info)
-        self._write_file()

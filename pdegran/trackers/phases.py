@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 from pde import MemoryStorage
 from pde.trackers.base import TrackerBase
 
+from ..model import step_index
 from .interrupts import BurstInterrupts
 
 if TYPE_CHECKING:
@@ -45,6 +46,9 @@ class PhaseSnapshotTracker(TrackerBase):
                 new :class:`~pde.MemoryStorage` objects by default
             period (int): Number of phases (2 for f/2 patterns)
         """
+        if int(period) != period or period < 1:
+            msg = f"period must be a positive integer, not {period!r}"
+            raise ValueError(msg)
         super().__init__(interrupts=BurstInterrupts(interrupts, period))
         if storages is None:
             storages = [MemoryStorage() for _ in range(period)]
@@ -62,7 +66,7 @@ class PhaseSnapshotTracker(TrackerBase):
 
     def handle(self, field: FieldBase, t: float) -> None:
         """File the state by the phase of its step."""
-        self.storages[round(t) % self.period].append(field, t)
+        self.storages[step_index(t) % self.period].append(field, t)
 
     def finalize(self, info: dict | None = None) -> None:
         """Close the storages."""
