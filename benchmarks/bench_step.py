@@ -11,7 +11,7 @@ at most save the excess over 1), and the work memory of the stage in grid sizes.
 128^2, R = 6 it also times the readable NumPy implementation (np.roll over the disc
 offsets) and prints the ratio. The machine is shared: trust ratios, not absolute times.
 
-Run: ``python benchmarks/bench_step.py [--sizes 64 128] [--radii 6] [--repeats 15]``
+Run: ``python benchmarks/bench_step.py [--sizes 64 128] [--radii 6] [--repeats 7]``
 """
 
 from __future__ import annotations
@@ -29,15 +29,17 @@ from pdegran.condition import Condition
 from pdegran.stages import DiffusionStage, TransferStage
 
 
-def median_time(func, repeats: int, number: int = 1) -> float:
-    """Median over `repeats` of the mean time of `number` calls of `func`."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        for _ in range(number):
-            func()
-        times.append((time.perf_counter() - start) / number)
-    return statistics.median(times)
+def mean_time(func, number: int) -> float:
+    """Mean wall time of `number` calls of `func`."""
+    start = time.perf_counter()
+    for _ in range(number):
+        func()
+    return (time.perf_counter() - start) / number
+
+
+def calls_for(func, seconds: float) -> int:
+    """How many calls of `func` take about `seconds` (at least 3)."""
+    return max(3, round(seconds / mean_time(func, 3)))
 
 
 def patterned_density(size: int) -> np.ndarray:
@@ -49,40 +51,46 @@ def patterned_density(size: int) -> np.ndarray:
 
 
 def measure(size: int, radius: float, repeats: int) -> dict:
-    """Time the stages and a full solver step for one grid and radius."""
+    """Time the stages and a full solver step for one grid and radius.
+
+    The three are timed in turn within each repeat, so a slow phase of the shared
+    machine affects them alike; ratios are the medians of the per-repeat ratios.
+    """
     density = patterned_density(size)
     cond = Condition(alpha=3, epsilon=-3, radius=radius, c=0.7, diffusion=3.65)
     transfer = TransferStage(density.shape, 1.0, cond)
     diffusion = DiffusionStage(density.shape, 1.0, 3.65)
     out = np.empty_like(density)
-    number = max(1, 2_000_000 // (size * size * transfer.disc_size))
-    transfer(density, out)  # warm-up: starts numba's thread pool
-
-    first = median_time(lambda: transfer(density, out), repeats, number)
-    second = median_time(lambda: diffusion(out), repeats, number)
     grid = pde.CartesianGrid([[0, size], [0, size]], size, periodic=True)
     eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=radius)
     state = pde.ScalarField(grid, density)
-    steps = max(20, round(0.5 / first))  # about half a second: set-up is amortised
+
+    def first():
+        transfer(density, out)
+
+    def second():
+        diffusion(out)
+
+    number = calls_for(first, 0.05)  # about 50 ms per sample
+    steps = 4 * number  # eq.solve's set-up is amortised over many steps
     eq.solve(state, t_range=1, tracker=None)  # warm-up of the solver's set-up
-    full = (
-        median_time(
-            lambda: eq.solve(state, t_range=steps, tracker=None), max(3, repeats // 3)
-        )
-        / steps
-    )
+    samples = []
+    for _ in range(repeats):
+        t1, t2 = mean_time(first, number), mean_time(second, number)
+        full = mean_time(lambda: eq.solve(state, t_range=steps, tracker=None), 1)
+        samples.append((t1, t2, full / steps))
+    t1, t2, full = (statistics.median(column) for column in zip(*samples, strict=True))
     pair_visits = 2 * density.size * transfer.disc_size
     work = transfer._padded.nbytes + transfer._weight.nbytes
     return {
-        "size": size,
-        "radius": radius,
         "K": transfer.disc_size,
-        "first": first,
-        "second": second,
+        "first": t1,
+        "second": t2,
         "full": full,
-        "loop": full / (first + second),
-        "throughput": pair_visits / first,
-        "ns_per_pair": first / pair_visits * 1e9,
+        "full_ratio": statistics.median(f / a for a, _, f in samples),
+        "loop": statistics.median(f / (a + b) for a, b, f in samples),
+        "throughput": pair_visits / t1,
+        "ns_per_pair": t1 / pair_visits * 1e9,
         "work_arrays": work / density.nbytes,
     }
 
@@ -92,7 +100,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[64, 128, 256, 512])
     parser.add_argument("--radii", type=float, nargs="+", default=[3, 6, 12])
-    parser.add_argument("--repeats", type=int, default=15)
+    parser.add_argument("--repeats", type=int, default=7)
     args = parser.parse_args()
 
     start = time.perf_counter()
@@ -118,7 +126,7 @@ def main() -> None:
             print(
                 f"{size:>5}^2 {radius:>4g} {r['K']:>4} {r['first'] * 1e3:>8.3f}ms "
                 f"{r['second'] * 1e3:>8.3f}ms {r['full'] * 1e3:>8.3f}ms "
-                f"{r['full'] / r['first']:>8.2f} "
+                f"{r['full_ratio']:>8.2f} "
                 f"{r['loop']:>6.2f} {r['throughput']:>9.2e} "
                 f"{r['ns_per_pair']:>8.3f} {r['work_arrays']:>9.2f}"
             )
@@ -127,11 +135,16 @@ def main() -> None:
     params = {"alpha": 3, "epsilon": -3, "radius": 6}
     cond = Condition(c=0.7, **params)
     stage, out = TransferStage(density.shape, 1.0, cond), np.empty_like(density)
-    compiled = median_time(lambda: stage(density, out), args.repeats, 20)
-    numpy = median_time(lambda: transfer_numpy(density, **params), 5)
+    ratios, times = [], []
+    for _ in range(5):  # in turn, so both see the same state of the machine
+        compiled = mean_time(lambda: stage(density, out), 40)
+        numpy = mean_time(lambda: transfer_numpy(density, **params), 2)
+        ratios.append(numpy / compiled)
+        times.append((numpy, compiled))
+    numpy, compiled = (statistics.median(column) for column in zip(*times, strict=True))
     print(
         f"128^2, R=6: NumPy np.roll implementation {numpy * 1e3:.1f} ms, compiled "
-        f"{compiled * 1e3:.3f} ms: compiled is {numpy / compiled:.1f}x faster"
+        f"{compiled * 1e3:.3f} ms: compiled is {statistics.median(ratios):.1f}x faster"
     )
 
 

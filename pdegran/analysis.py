@@ -130,6 +130,12 @@ ANGLE_TOLERANCE = np.pi / 9
 """float: Angular tolerance (20 degrees) when matching the geometry of an oscillon
 structure, the angle between bonds of a tetramer, or the bend of a chain."""
 
+PEAK_POWER_FLOOR = 1e-12
+"""float: The strongest shell among the admissible wave numbers must hold more than
+this fraction of the total power; below it the power there is round-off, and the
+variation lies entirely at wavelengths too long for a pattern (see :data:`MIN_REPEATS`).
+"""
+
 STATIC_ATOL = 1e-9
 """float: A sequence is static (period 1) when its change per step is below this
 fraction of its magnitude: six decades above double-precision round-off accumulated
@@ -359,7 +365,7 @@ def _peak_shell(spec: _Spectrum) -> tuple[np.ndarray, np.ndarray, float]:
     k = spec.dk * np.arange(len(radial))
     candidates = np.where(k >= spec.k_min - spec.dk / 2, radial, 0.0)
     peak = int(np.argmax(candidates))
-    if candidates[peak] <= 0:
+    if candidates[peak] <= PEAK_POWER_FLOOR * radial.sum():  # round-off, not a pattern
         return k, radial, 0.0
     shell = (np.abs(index - peak) <= 1) & (spec.kmag >= spec.k_min - spec.dk / 2)
     w = spec.power[shell]
@@ -564,6 +570,8 @@ def classify(field) -> PatternClass:
 
     spec = _spectrum(data, spacing)
     k_peak = _peak_shell(spec)[2]
+    if k_peak == 0:  # all variation is longer than the box allows for a pattern
+        return PatternClass("disordered", np.inf, amplitude, 0.0, 0.0, 0.0, 1.0, 0)
     wavelength = 2 * np.pi / k_peak
     coverage = _coverage(data, spec, wavelength)
     coherence = _stripe_coherence(spec, data.shape, wavelength)

@@ -15,7 +15,8 @@ EPILOG = """\
 parameters (--set KEY=VALUE, repeatable):
   alpha=5, epsilon=-3       every condition of the scene
   conditions.1.alpha=5      one condition (0-based index)
-  radius=6 diffusion=3.65 c=0.7 steps=200 size=64 spacing=1 seed=3
+  conditions.1.radius=4     one condition's own R (also diffusion, c)
+  radius=6 diffusion=3.65 c=0.7 steps=200 size=64 spacing=1 seed=3   the scene's
 negative values work as written: --set epsilon=-3
 
 examples:

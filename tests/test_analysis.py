@@ -402,3 +402,12 @@ def test_period_none(rng):
     cycle = [rng.uniform(0, 1, (8, 8)) for _ in range(4)]
     assert period(cycle * 1) is None
     assert period(cycle + cycle[:1]) == 4
+
+
+def test_variation_longer_than_the_box_is_not_a_pattern():
+    """A single wave across the box has no admissible wavelength: not stripes."""
+    grid = pde.CartesianGrid([[0, 32], [0, 32]], 32, periodic=True)
+    x = grid.cell_coords[..., 0]
+    result = classify(pde.ScalarField(grid, 10 + np.sin(2 * np.pi * x / 32)))
+    assert result.kind == "disordered"
+    assert result.wavelength == np.inf
