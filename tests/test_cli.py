@@ -60,13 +60,17 @@ def test_run_writes_results_that_read_back(tmp_path, capsys):
     assert "results in" in capsys.readouterr().out
     storage = pde.FileStorage(out / "trajectory.h5", write_mode="read_only")
     assert storage.times[-1] == 40
-    assert storage.info["solver"]["model"]["conditions"][0]["epsilon"] == -2.5
+    model = storage.info["solver"]["model"]
+    assert model["conditions"][0]["epsilon"] == -2.5
+    assert model["radius"] == model["conditions"][1]["radius"] == 3
     summary = json.loads((out / "summary.json").read_text())
     assert summary["steps"] == 40
     assert [p["t"] for p in summary["phases"]] == [39, 40]
     assert summary["phases"][0]["after"] == {"alpha": 5.0, "epsilon": -2.5}
     assert summary["mass_drift"] < 1e-12
     np.testing.assert_array_equal(storage[-1].data.shape, (32, 32))
+    pattern = json.loads((out / "pattern.json").read_text())  # the scene's tracker
+    assert pattern["time"][-1] == 40
     for name in ("shadowgraph.png", "perspective.png", "movie.mp4"):
         assert (out / name).stat().st_size > 1000
 

@@ -63,6 +63,9 @@ def test_overrides_set_every_or_one_condition():
     assert [c.epsilon for c in eq.conditions] == [-2, -2]
     state, _ = scene.create(size=32, seed=4)
     assert state.grid.shape == (32, 32)
+    _, eq = scene.create(radius=4, **{"conditions.0.radius": 3})
+    assert eq.radius == 4
+    assert [c.radius for c in eq.conditions] == [3, 4]
 
 
 @pytest.mark.parametrize(
