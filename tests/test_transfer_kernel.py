@@ -154,3 +154,15 @@ def test_result_does_not_depend_on_thread_count(rng):
     finally:
         nb.set_num_threads(threads)
     np.testing.assert_array_equal(serial, pdegran.transfer(density, **params))
+
+
+@pytest.mark.parametrize(("shape", "pad"), [((8, 8), 1), ((12, 20), 5), ((7, 9), 3)])
+def test_fill_halo_equals_numpy_wrap_padding(rng, shape, pad):
+    """The compiled halo fill is np.pad(..., mode="wrap")."""
+    from pdegran._transfer_kernel import fill_halo
+
+    interior = rng.random(shape)
+    padded = np.full((shape[0] + 2 * pad, shape[1] + 2 * pad), np.nan)
+    padded[pad:-pad, pad:-pad] = interior
+    fill_halo(padded, pad)
+    np.testing.assert_array_equal(padded, np.pad(interior, pad, mode="wrap"))
