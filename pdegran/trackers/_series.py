@@ -25,13 +25,18 @@ class TrackedSeries:
         """Forget what was recorded (a tracker starts afresh in each run)."""
         self._series: dict[str, list] = {"time": []}
 
-    def _record(self, t: float, **values: Any) -> None:
-        """Append the values observed at time `t`."""
+    @property
+    def _columns(self) -> dict[str, list]:
+        """The recorded lists by name (empty before the first run)."""
         if not hasattr(self, "_series"):
             self._clear_series()
-        self._series["time"].append(float(t))
+        return self._series
+
+    def _record(self, t: float, **values: Any) -> None:
+        """Append the values observed at time `t`."""
+        self._columns["time"].append(float(t))
         for key, value in values.items():
-            self._series.setdefault(key, []).append(value)
+            self._columns.setdefault(key, []).append(value)
 
     @property
     def times(self) -> np.ndarray:
@@ -41,13 +46,14 @@ class TrackedSeries:
     @property
     def data(self) -> dict[str, np.ndarray]:
         """dict: each recorded quantity as an array, with the key "time" for times"""
-        series = getattr(self, "_series", {"time": []})
-        return {key: np.array(values) for key, values in series.items()}
+        return {key: np.array(values) for key, values in self._columns.items()}
 
     def to_dict(self) -> dict[str, list]:
         """The recorded values as lists of JSON-native values (nan and inf as None)."""
-        series = getattr(self, "_series", {"time": []})
-        return {key: [json_native(v) for v in values] for key, values in series.items()}
+        columns = self._columns
+        return {
+            key: [json_native(v) for v in values] for key, values in columns.items()
+        }
 
     def to_file(self, filename: str | Path) -> None:
         """Write the recorded values to a ``.json`` or ``.npz`` file.
