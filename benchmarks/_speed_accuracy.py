@@ -1,0 +1,337 @@
+"""The measurements of ``speed_accuracy.py``: one function per point, run on Dask.
+
+Every point is a plain function of plain values (dicts, ints, strings), so that Dask
+workers import it from this module (the script puts ``benchmarks/`` on the workers'
+path). Models are kept per worker process (:func:`model`): py-pde's time steppers
+compile once per grid and substep count (10-25 s), and the points of one choice share
+that.
+
+The grids all cover the same periodic box [0, L)^2 with their points at ``i * dx``
+(py-pde's cells are centred there when the box is shifted by dx / 2), so a coarse
+grid's points are points of every finer grid and fields compare point by point.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import time
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+import pde
+
+import pdegran
+from pdegran.analysis import classify, dominant_wavelength
+from pdegran.models.granular.disc import make_disc
+from pdegran.models.granular.stability import disc_transform
+from pdegran.sweeps import SweepSpec, run_point
+
+LENGTH = 128.0
+"""float: side L of the periodic box"""
+SIZES = (64, 128, 256, 512)
+"""tuple: grid points per side (dx = 2, 1, 0.5, 0.25)"""
+RADIUS, DIFFUSION, C = 6.0, 3.65, 0.7
+"""float: the paper's R, D t_d and c"""
+PATTERNS = {"squares": (3.0, -3.0), "stripes": (11.0, 3.0)}
+"""dict: (alpha, epsilon) of the paper's Fig. 2"""
+
+FIELD_MODES = ((3, 5, 0.4), (-7, 4, 1.9), (9, 2, 4.1), (1, -8, 5.3))
+"""tuple: (m, n, phase) of the cosines of the smooth initial condition of the field
+observable, wave vector 2 pi (m, n) / L (wavelengths 14 to 22)"""
+FIELD_AMPLITUDE = 0.5
+"""float: amplitude of each cosine (on the mean density 10)"""
+FIELD_STEPS = 10
+"""int: map steps of the field observable"""
+
+NOISE_RMS = 0.01
+"""float: root-mean-square of the smooth random start of the saturated patterns"""
+NOISE_SHORTEST = 8.0
+"""float: its shortest wavelength (4 points at dx = 2)"""
+SATURATED_STEPS = 150
+"""int: map steps to the saturated pattern (an even number: the same phase)"""
+
+ONSET_STEPS = 300
+"""int: step cap of an onset point (the paper's protocol, as the sweeps')"""
+ONSET_RTOL = 0.01
+"""float: an onset is bisected until its bracket is narrower than this fraction"""
+ONSET_GUESS = 0.4
+"""float: where the bracket of the coarsest grid starts at epsilon != 0"""
+
+
+@dataclass(frozen=True)
+class Choice:
+    """One way to compute the map: disc, diffusion method and substeps, precision."""
+
+    disc: str = "lattice"
+    method: str = "spectral"
+    steps: int | None = None
+    dtype: str = "float64"
+
+    @property
+    def label(self) -> str:
+        """str: e.g. ``lattice spectral float64`` or ``lattice euler(60) float64``"""
+        method = self.method if self.steps is None else f"{self.method}({self.steps})"
+        return f"{self.disc} {method} {self.dtype}"
+
+    @property
+    def curve(self) -> str:
+        """str: the curve of a chart the choice belongs to (substeps left out)"""
+        return f"{self.disc} {self.method} {self.dtype}"
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def make_grid(size: int) -> pde.CartesianGrid:
+    """The periodic box of side L with its points at ``i * dx``."""
+    dx = LENGTH / size
+    bounds = [-dx / 2, LENGTH - dx / 2]
+    return pde.CartesianGrid([bounds, bounds], size, periodic=True)
+
+
+def mode_field(size: int, dtype: str = "float64") -> pde.ScalarField:
+    """The smooth initial condition of the field observable: a few cosines."""
+    grid = make_grid(size)
+    x, y = np.moveaxis(grid.cell_coords, -1, 0)
+    data = np.full(grid.shape, 10.0)
+    for m, n, phase in FIELD_MODES:
+        data += FIELD_AMPLITUDE * np.cos(2 * np.pi * (m * x + n * y) / LENGTH + phase)
+    return pde.ScalarField(grid, data, label="density", dtype=dtype)
+
+
+def smooth_noise(size: int, seed: int, dtype: str = "float64") -> pde.ScalarField:
+    """Random Fourier modes of wavelength >= NOISE_SHORTEST: the same at every dx."""
+    top = math.floor(LENGTH / NOISE_SHORTEST)
+    m = np.arange(-top, top + 1)
+    mm, nn = np.meshgrid(m, m, indexing="ij")
+    keep = (mm**2 + nn**2 <= top**2) & ((mm != 0) | (nn != 0))
+    rng = np.random.default_rng(seed)
+    coef = np.where(keep, rng.normal(size=keep.shape) + 1j * rng.normal(size=keep.shape), 0)
+    coef *= NOISE_RMS / np.sqrt(np.sum(np.abs(coef) ** 2) / 2)  # rms of the real part
+    phase = np.exp(2j * np.pi * np.outer(np.arange(size), m) / size)  # i dx = i L / N
+    data = 10.0 + (phase @ coef @ phase.T).real
+    return pde.ScalarField(make_grid(size), data, label="density", dtype=dtype)
+
+
+@functools.lru_cache(maxsize=6)
+def model(choice: Choice) -> pdegran.GranularPDE:
+    """Both patterns' conditions in one model, so that they share one diffusion stage.
+
+    ``make_steps(state)[0]`` is a step of squares, ``[1]`` one of stripes.
+    """
+    conditions = [pdegran.Condition(alpha=a, epsilon=e) for a, e in PATTERNS.values()]
+    return pdegran.GranularPDE(
+        conditions=conditions,
+        radius=RADIUS,
+        diffusion=DIFFUSION,
+        c=C,
+        disc=choice.disc,
+        diffusion_method=choice.method,
+        diffusion_steps=choice.steps,
+    )
+
+
+def run_steps(
+    choice: Choice, pattern: str, state: pde.ScalarField, count: int
+) -> tuple[np.ndarray, list[float], float]:
+    """`count` steps of `pattern` from `state`: final data, CPU seconds per step,
+    Case-2 fraction of the last step."""
+    step = model(choice).make_steps(state)[list(PATTERNS).index(pattern)]
+    data = state.data.copy()
+    times, case2 = [], 0
+    for _ in range(count):
+        start = time.thread_time()
+        case2 = step(data)
+        times.append(time.thread_time() - start)
+    return data, times, case2 / data.size
+
+
+def _failure(err: Exception) -> str:
+    """The first line of a method's refusal or failure, for the record."""
+    return f"{type(err).__name__}: {str(err).splitlines()[0]}"
+
+
+def field_point(pattern: str, size: int, choice: dict) -> dict[str, Any]:
+    """The field after FIELD_STEPS steps from :func:`mode_field`, and the cost.
+
+    Returns:
+        dict: ``{"record": ..., "data": final density or None}``
+    """
+    choice = Choice(**choice)
+    record = _base(pattern, size, choice) | {"steps": FIELD_STEPS}
+    try:
+        data, times, _ = run_steps(choice, pattern, mode_field(size, choice.dtype), FIELD_STEPS)
+    except (ValueError, pdegran.MapStepError) as err:  # refused, or failed in a step
+        return {"record": record | {"status": _failure(err)}, "data": None}
+    record |= {"status": "ok", "cost": float(np.median(times))}
+    return {"record": record, "data": data}
+
+
+def saturated_point(pattern: str, size: int, choice: dict, seed: int) -> dict[str, Any]:
+    """Wavelength, peak density and Case-2 fraction after SATURATED_STEPS steps."""
+    choice = Choice(**choice)
+    record = _base(pattern, size, choice) | {"seed": seed, "steps": SATURATED_STEPS}
+    start = smooth_noise(size, seed, choice.dtype)
+    try:
+        data, times, case2 = run_steps(choice, pattern, start, SATURATED_STEPS)
+    except (ValueError, pdegran.MapStepError) as err:
+        return {"record": record | {"status": _failure(err)}}
+    final = pde.ScalarField(start.grid, data.astype(float))
+    record |= {
+        "status": "ok",
+        "cost": float(np.median(times)),
+        "wavelength": float(dominant_wavelength(final)),
+        "peak": float(data.max()),
+        "case2": float(case2),
+        "kind": classify(final).kind,
+    }
+    return {"record": record}
+
+
+def _base(pattern: str, size: int, choice: Choice) -> dict[str, Any]:
+    return {"pattern": pattern, "size": size, "dx": LENGTH / size} | choice.to_dict()
+
+
+# --- onsets -----------------------------------------------------------------------
+def onset_spec(size: int, disc: str) -> SweepSpec:
+    """The sweeps' settings for onset points on this grid (one alpha at a time)."""
+    return SweepSpec(
+        epsilons=(0.0,),
+        alphas=(1.0,),
+        steps=ONSET_STEPS,
+        size=size,
+        spacing=LENGTH / size,
+        radius=RADIUS,
+        diffusion=DIFFUSION,
+        c=C,
+        conditions=({"disc": disc},),
+    )
+
+
+def onset_noise(size: int, seed: int, kind: str) -> np.ndarray:
+    """The start of an onset point: the paper's grid noise, or smooth noise of the
+    same root-mean-square (1e-3 / sqrt(3)) that means the same at every dx."""
+    if kind == "grid":
+        grid = onset_spec(size, "lattice").grid()
+        return pdegran.initial_state(grid, mean=10, noise=1e-3, seed=seed).data
+    smooth = smooth_noise(size, seed).data
+    return 10 + (smooth - 10) * (1e-3 / math.sqrt(3)) / NOISE_RMS
+
+
+def onset_point(
+    epsilon: float,
+    size: int,
+    disc: str,
+    seed: int,
+    noise: str,
+    *coarser: dict[str, Any],
+) -> dict[str, Any]:
+    """The onset alpha of the flat -> pattern transition by the sweeps' protocol.
+
+    Each alpha runs :func:`pdegran.sweeps.run_point` (at most ONSET_STEPS steps; a
+    pattern once ``classify`` says it is not flat) from the same noise. The bracket
+    starts at a guess and widens by a factor until one side is flat and the other
+    patterned, then is bisected in log alpha until narrower than ONSET_RTOL. The
+    guess: at epsilon = 0 just below the linearised map's onset for this noise
+    (:func:`linear_onsets`, factor 1.02); else extrapolated from the onsets of the
+    `coarser` grids (factor 1.05), or ONSET_GUESS (factor 1.1).
+    """
+    spec = onset_spec(size, disc)
+    start = onset_noise(size, seed, noise)
+    linear = linear_onsets(start, disc) if epsilon == 0 else {}
+    if linear:
+        guess, factor = 0.99 * linear["alpha_linear"], 1.02
+    elif coarser:
+        values = [c["record"]["onset"] for c in coarser]
+        ratio = values[-1] / values[-2] if len(values) > 1 else 1.0
+        guess, factor = values[-1] * ratio, 1.05
+    else:
+        guess, factor = ONSET_GUESS, 1.1
+    evaluations = []
+
+    def patterned(alpha: float) -> bool:
+        record, _ = run_point(spec, epsilon, alpha, start)
+        evaluations.append([alpha, record["kind"], record["steps"]])
+        return record["kind"] != "flat"
+
+    low = high = guess
+    if patterned(guess):
+        while patterned(low := low / factor):
+            high = low
+    else:
+        while not patterned(high := high * factor):
+            low = high
+    while high / low - 1 > ONSET_RTOL:
+        mid = math.sqrt(low * high)
+        if patterned(mid):
+            high = mid
+        else:
+            low = mid
+    record = {
+        "epsilon": epsilon,
+        "size": size,
+        "dx": LENGTH / size,
+        "disc": disc,
+        "seed": seed,
+        "noise": noise,
+        "low": low,
+        "high": high,
+        "onset": math.sqrt(low * high),
+        "evaluations": evaluations,
+    }
+    return {"record": record | linear}
+
+
+# --- linear theory at epsilon = 0 -------------------------------------------------
+def disc_average(shape: tuple[int, int], dx: float, disc: str) -> np.ndarray:
+    """h(k), the disc average's transform, on the real-FFT layout, for either disc.
+
+    For the lattice it is :func:`~pdegran.models.granular.stability.disc_transform`;
+    the area disc averages with its weights, h(k) = sum_q a_q cos(k q) / sum_q a_q
+    (the same derivation, with S(N) = dx^2 sum_q a_q).
+    """
+    if disc == "lattice":
+        return disc_transform(shape, dx, RADIUS)
+    k0, k1 = _wavevectors(shape, dx)
+    area = make_disc(RADIUS, dx, "area")
+    h = np.zeros(k0.shape)
+    for i, j, w in zip(area.di, area.dj, area.weights, strict=True):
+        h += w * np.cos(k0 * i * dx + k1 * j * dx)
+    return h / area.weights.sum()
+
+
+def _wavevectors(shape: tuple[int, int], dx: float) -> tuple[np.ndarray, np.ndarray]:
+    k0 = 2 * np.pi * np.fft.fftfreq(shape[0], dx)
+    k1 = 2 * np.pi * np.fft.rfftfreq(shape[1], dx)
+    return np.meshgrid(k0, k1, indexing="ij")
+
+
+def linear_onsets(start: np.ndarray, disc: str) -> dict[str, float]:
+    """Two onsets of the map linearised at epsilon = 0 (exact at first order):
+    alpha_c, above which a mode grows, and the alpha at which this noise reaches the
+    flat threshold (std 0.1) within ONSET_STEPS steps, as the protocol asks.
+
+    Each mode is multiplied per step by lambda = (1 + alpha (h - 1)) exp(-D t_d k^2)
+    (:mod:`pdegran.models.granular.stability`).
+    """
+    shape, dx = start.shape, LENGTH / start.shape[0]
+    k0, k1 = _wavevectors(shape, dx)
+    decay = np.exp(-DIFFUSION * (k0**2 + k1**2))
+    h = disc_average(shape, dx, disc)
+    usable = 1 - h > 1e-12  # lambda < -1 first where (1 + 1/decay) / (1 - h) is least
+    alpha_c = float(np.min((1 + 1 / decay[usable]) / (1 - h[usable])))
+    spectrum = np.abs(np.fft.rfft2(start - start.mean())) ** 2
+    spectrum[:, 1 : (shape[1] + 1) // 2] *= 2  # the modes the real FFT leaves out
+
+    def std_after(alpha: float) -> float:  # Parseval
+        with np.errstate(over="ignore"):
+            lam = np.abs((1 + alpha * (h - 1)) * decay) ** (2 * ONSET_STEPS)
+            return math.sqrt(np.sum(spectrum * lam)) / start.size
+
+    low, high = alpha_c / 2, 2 * alpha_c
+    while high / low - 1 > 1e-9:
+        mid = math.sqrt(low * high)
+        low, high = (mid, high) if std_after(mid) < 0.1 else (low, mid)
+    return {"alpha_c": alpha_c, "alpha_linear": math.sqrt(low * high)}

@@ -1,0 +1,691 @@
+"""Speed against accuracy: every way to compute the map, its cost and its errors.
+
+For the paper's squares (alpha 3, eps -3) and stripes (alpha 11, eps +3), R = 6,
+D t_d = 3.65, c = 0.7, on the box L = 128 with N = 64, 128, 256, 512 (dx = 2 .. 0.25),
+and for each choice (disc "lattice" or "area"; diffusion "spectral", "spectral-fd"
+or py-pde's time steppers at a few substep counts from the smallest admissible one
+upward; float64 or float32) it measures the cost (median CPU seconds of one step,
+measured in the same run) and the error of the observables:
+
+- ``field``: the density after 10 steps from the same few cosines (the same initial
+  condition at every dx), against dx = 0.25 with the area disc and spectral
+  diffusion (the continuum), and against spectral-fd on the same grid (the error of
+  the time stepping alone; for float32, against its float64 twin);
+- ``saturated``: wavelength, peak density and Case-2 fraction after 120 steps from
+  smooth random modes (wavelengths >= 8, rms 0.01: the same start at every dx),
+  means over 3 seeds with their scatter, against dx = 0.25 (area, spectral);
+- ``onset``: the onset alpha of flat -> pattern from the paper's grid noise (1e-3)
+  by the sweeps' protocol (:func:`pdegran.sweeps.run_point`, 300 steps, bisected to
+  1 %) at eps = 0, with the linear theory's alpha_c and onset for the same noise, and
+  at eps = -3 from grid noise and from smooth noise of the same rms.
+
+Every point is a Dask task on :func:`pdegran.sweeps.local_cluster`; its record
+(and, for the field, its final density) is written atomically into ``--out`` as it
+comes back, so an interrupted study continues where it stopped. Then it writes the
+CSV of every point, a summary CSV and the charts into ``--docs``.
+
+Run (about an hour on two shared cores)::
+
+    NUMBA_NUM_THREADS=1 nice -n 10 python benchmarks/speed_accuracy.py \\
+        --out speed_accuracy_work --docs docs > speed_accuracy.log 2>&1 &
+
+``--analyse`` only redraws from ``--out``; ``--sizes 64 128`` runs a small study.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import logging
+import math
+import os
+import statistics
+import sys
+import time
+from collections import defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+import _speed_accuracy as sa  # noqa: E402
+
+from pdegran.models.granular.diffusion import smallest_diffusion_steps  # noqa: E402
+
+_logger = logging.getLogger("speed_accuracy")
+
+SEEDS = (0, 1, 2)
+"""tuple: seeds of the saturated patterns"""
+ONSET_SEEDS = (0, 1)
+"""tuple: seeds of the onset noise (the finest grid: the first only)"""
+STEPPERS = ("euler", "runge-kutta", "implicit", "crank-nicolson")
+"""tuple: py-pde's time steppers charted (scipy's BDF is refused beyond 128^2 and
+costs thousands of spectral steps, see the README)"""
+STEP_COST = {64: 3e-4, 128: 3e-3, 256: 4e-2, 512: 0.5}
+"""dict: rough seconds per step, to start the longest points first"""
+
+
+# --- what to measure ---------------------------------------------------------------
+def substeps(method: str, size: int) -> list[int]:
+    """Substep counts of a time stepper on a grid: from the smallest admissible up.
+
+    Euler, RK4 and implicit Euler: 1, 2 and 4 times the smallest (implicit Euler's
+    smallest converges, but slowly); Crank-Nicolson admits 1 (relaxed), then a
+    quarter of and the full explicit Euler bound.
+    """
+    shape, dx = (size, size), sa.LENGTH / size
+    if method == "crank-nicolson":
+        euler = smallest_diffusion_steps("euler", shape, dx, sa.DIFFUSION)
+        return sorted({1, max(1, euler // 4), euler})
+    smallest = smallest_diffusion_steps(method, shape, dx, sa.DIFFUSION)
+    return [smallest, 2 * smallest, 4 * smallest]
+
+
+def spatial_choices() -> list[sa.Choice]:
+    """The choices with exact diffusion: both discs, both precisions, spectral-fd."""
+    choices = [
+        sa.Choice(disc=disc, dtype=dtype)
+        for disc in ("lattice", "area")
+        for dtype in ("float64", "float32")
+    ]
+    return [*choices, sa.Choice(method="spectral-fd")]
+
+
+def stepper_choices(size: int, *, all_counts: bool) -> list[sa.Choice]:
+    """py-pde's time steppers on the lattice in float64: all substep counts, or one
+    (implicit Euler: twice its smallest, the fast iteration; Crank-Nicolson: the
+    explicit bound)."""
+    choices = []
+    for method in STEPPERS:
+        counts = substeps(method, size)
+        if not all_counts:
+            counts = [counts[-1] if method == "crank-nicolson" else counts[0]]
+            if method == "implicit":
+                counts = [substeps(method, size)[1]]
+        choices += [sa.Choice(method=method, steps=s) for s in counts]
+    return choices
+
+
+@dataclass
+class Point:
+    """One task: its file name, function, arguments and what it waits for."""
+
+    key: str
+    function: Any
+    args: tuple
+    cost: float
+    after: list[str] = field(default_factory=list)
+    data: bool = False
+
+
+def slug(choice: sa.Choice) -> str:
+    method = choice.method + ("" if choice.steps is None else str(choice.steps))
+    return f"{choice.disc}-{method}-{choice.dtype}"
+
+
+def plan(sizes: tuple[int, ...]) -> list[Point]:
+    """Every point of the study (see the module's description)."""
+    points = []
+    finest = max(sizes)
+    for size in sizes:
+        steppers_field = stepper_choices(size, all_counts=size < finest)
+        for pattern in sa.PATTERNS:
+            for choice in [*spatial_choices(), *steppers_field]:
+                points.append(
+                    Point(
+                        f"field-{pattern}-{size}-{slug(choice)}",
+                        sa.field_point,
+                        (pattern, size, choice.to_dict()),
+                        sa.FIELD_STEPS * STEP_COST[size] * _factor(choice, size),
+                        data=True,
+                    )
+                )
+            saturated = spatial_choices()
+            if size == finest:  # float32 and spectral-fd are charted on coarser grids
+                saturated = [sa.Choice(), sa.Choice(disc="area")]
+            if size <= 128:
+                saturated += stepper_choices(size, all_counts=False)
+            for choice in saturated:
+                for seed in SEEDS:
+                    points.append(
+                        Point(
+                            f"saturated-{pattern}-{size}-{slug(choice)}-s{seed}",
+                            sa.saturated_point,
+                            (pattern, size, choice.to_dict(), seed),
+                            sa.SATURATED_STEPS * STEP_COST[size] * _factor(choice, size),
+                        )
+                    )
+    onsets = [(0.0, disc, "grid") for disc in ("lattice", "area")]
+    onsets += [(-3.0, "lattice", "grid"), (-3.0, "area", "grid")]
+    onsets += [(-3.0, "lattice", "smooth")]
+    for epsilon, disc, noise in onsets:
+        for seed in ONSET_SEEDS:
+            chain: list[str] = []
+            for size in sizes:
+                if size == finest and (seed != ONSET_SEEDS[0] or _skip_finest(epsilon, disc, noise)):
+                    continue
+                key = f"onset-e{epsilon:+g}-{size}-{disc}-{noise}-s{seed}"
+                evaluations = 3 if epsilon == 0 else 5
+                points.append(
+                    Point(
+                        key,
+                        sa.onset_point,
+                        (epsilon, size, disc, seed, noise),
+                        # a chain's later points wait: start its head early
+                        1e4 + evaluations * sa.ONSET_STEPS * STEP_COST[size],
+                        after=list(chain) if epsilon != 0 else [],
+                    )
+                )
+                chain.append(key)
+    return points
+
+
+def _skip_finest(epsilon: float, disc: str, noise: str) -> bool:
+    """Onsets left out at dx = 0.25 (5 evaluations of 300 steps cost 12 minutes):
+    eps = -3 with the area disc and from smooth noise."""
+    return epsilon != 0 and (disc == "area" or noise == "smooth")
+
+
+def _factor(choice: sa.Choice, size: int) -> float:
+    """Rough cost of a choice's step relative to the lattice in float64."""
+    if choice.steps is None:
+        return 1.0
+    return 1.0 + choice.steps * size**2 * 3e-8 / STEP_COST[size]
+
+
+# --- running -----------------------------------------------------------------------
+def write_atomic(path: Path, data: bytes) -> None:
+    """Write through a temporary file and a rename: only whole files exist."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_bytes(data)
+    os.replace(tmp, path)
+
+
+def save(out: Path, point: Point, result: dict[str, Any]) -> None:
+    """A point's data (first) and record."""
+    if point.data and result.get("data") is not None:
+        buffer = io.BytesIO()
+        np.save(buffer, result["data"])
+        write_atomic(out / f"{point.key}.npy", buffer.getvalue())
+    record = json.dumps(result["record"], indent=1).encode()
+    write_atomic(out / f"{point.key}.json", record)
+
+
+def load(out: Path, key: str) -> dict[str, Any]:
+    return {"record": json.loads((out / f"{key}.json").read_text())}
+
+
+def run(points: list[Point], out: Path, workers: int) -> None:
+    """Compute the points not yet in `out` on a local Dask cluster."""
+    from distributed import Client, as_completed
+
+    from pdegran.sweeps import local_cluster
+
+    out.mkdir(parents=True, exist_ok=True)
+    todo = [p for p in points if not (out / f"{p.key}.json").is_file()]
+    _logger.info("%d points, %d to compute", len(points), len(todo))
+    if not todo:
+        return
+    start = time.perf_counter()
+    with local_cluster(workers) as cluster, Client(cluster) as client:
+        client.run(sys.path.insert, 0, str(HERE))  # the workers import the tasks
+        futures, keys = {}, {}
+        by_key = {p.key: p for p in points}
+        for point in todo:  # dependencies first: the plan lists chains in order
+            after = [
+                futures[k] if k in futures else load(out, k) for k in point.after
+            ]
+            future = client.submit(
+                point.function,
+                *point.args,
+                *after,
+                key=f"{point.key}-{time.time_ns()}",
+                priority=point.cost,
+                pure=False,
+            )
+            futures[point.key], keys[future.key] = future, point.key
+        done = 0
+        for future in as_completed(list(futures.values())):
+            point = by_key[keys[future.key]]
+            save(out, point, future.result())
+            done += 1
+            _logger.info(
+                "%4d/%d %s (%.0f s)", done, len(todo), point.key,
+                time.perf_counter() - start,
+            )
+            future.release()
+    _logger.info("computed %d points in %.0f s", len(todo), time.perf_counter() - start)
+
+
+# --- analysis ----------------------------------------------------------------------
+CHOICE_FIELDS = ("disc", "method", "steps", "dtype")
+OBSERVABLES = ("wavelength", "peak", "case2")
+
+
+def choice_of(record: dict[str, Any]) -> sa.Choice:
+    return sa.Choice(**{k: record[k] for k in CHOICE_FIELDS})
+
+
+def read(out: Path) -> dict[str, dict[str, Any]]:
+    """Every record in `out` by key."""
+    return {p.stem: json.loads(p.read_text()) for p in sorted(out.glob("*.json"))}
+
+
+def rms_error(data: np.ndarray, reference: np.ndarray) -> float:
+    """Root-mean-square difference relative to the reference's fluctuation."""
+    return float(np.sqrt(np.mean((data - reference) ** 2)) / reference.std())
+
+
+def same_grid_reference(choice: sa.Choice) -> sa.Choice | None:
+    """What a choice's time-stepping or precision error is measured against."""
+    if choice.steps is not None or choice.method == "spectral" and choice.disc == "lattice" and choice.dtype == "float64":
+        return sa.Choice(disc=choice.disc, method="spectral-fd")
+    if choice.dtype == "float32":
+        return sa.Choice(disc=choice.disc, method=choice.method)
+    return None
+
+
+def analyse_field(out: Path, records: dict, finest: int) -> list[dict]:
+    """Errors of the field after FIELD_STEPS steps (one row per point)."""
+    rows = []
+    reference = sa.Choice(disc="area")
+    for key, rec in records.items():
+        if not key.startswith("field-"):
+            continue
+        choice, size, pattern = choice_of(rec), rec["size"], rec["pattern"]
+        row = _row("field", rec, choice) | {"reference": "", "error": None}
+        rows.append(row)
+        if rec["status"] != "ok":
+            continue
+        data = np.load(out / f"{key}.npy").astype(float)
+        ref_key = f"field-{pattern}-{finest}-{slug(reference)}"
+        stride = finest // size
+        ref = np.load(out / f"{ref_key}.npy")[::stride, ::stride]
+        row |= {"reference": f"dx={sa.LENGTH / finest:g} {reference.label}"}
+        row["error"] = rms_error(data, ref) if ref_key != key else None
+        twin = same_grid_reference(choice)
+        twin_file = out / f"field-{pattern}-{size}-{slug(twin)}.npy" if twin else None
+        if twin_file is not None and twin_file.is_file():
+            grid_row = _row("field-same-grid", rec, choice)
+            grid_row |= {
+                "reference": f"dx={rec['dx']:g} {twin.label}",
+                "error": rms_error(data, np.load(twin_file)),
+            }
+            rows.append(grid_row)
+    return rows
+
+
+def _row(observable: str, rec: dict, choice: sa.Choice) -> dict[str, Any]:
+    return {
+        "observable": observable,
+        "pattern": rec.get("pattern", ""),
+        "size": rec["size"],
+        "dx": rec["dx"],
+        "curve": choice.curve,
+        "choice": choice.label,
+        "steps": choice.steps,
+        "status": rec.get("status", "ok"),
+        "cost": rec.get("cost"),
+    }
+
+
+def analyse_saturated(records: dict, finest: int) -> list[dict]:
+    """Seed means, their scatter and their errors (one row per choice and grid)."""
+    groups = defaultdict(list)
+    for key, rec in records.items():
+        if key.startswith("saturated-"):
+            groups[rec["pattern"], rec["size"], choice_of(rec)].append(rec)
+    summary = {}
+    for (pattern, size, choice), recs in groups.items():
+        ok = [r for r in recs if r["status"] == "ok"]
+        entry = {"recs": recs, "ok": ok}
+        if len(ok) == len(recs):
+            entry["cost"] = statistics.median(r["cost"] for r in ok)
+            for name in OBSERVABLES:
+                values = [r[name] for r in ok]
+                entry[name] = statistics.fmean(values)
+                entry[name + "_se"] = statistics.stdev(values) / math.sqrt(len(values))
+            entry["kinds"] = sorted({r["kind"] for r in ok})
+        summary[pattern, size, choice] = entry
+    rows = []
+    for (pattern, size, choice), entry in summary.items():
+        for name in OBSERVABLES:
+            row = _row(name, entry["recs"][0], choice) | {"cost": entry.get("cost")}
+            if "cost" not in entry:
+                row["status"] = next(r["status"] for r in entry["recs"] if r["status"] != "ok")
+                rows.append(row)
+                continue
+            row |= {"value": entry[name], "scatter": entry[name + "_se"], "kinds": " ".join(entry["kinds"])}
+            for label, ref_key in [
+                ("error", (pattern, finest, sa.Choice(disc="area"))),
+                ("error_same_grid", (pattern, size, same_grid_reference(choice))),
+            ]:
+                ref = summary.get(ref_key)
+                if ref is None or "cost" not in ref or ref_key == (pattern, size, choice):
+                    continue
+                row[label] = abs(entry[name] / ref[name] - 1)
+                row[label + "_scatter"] = math.hypot(entry[name + "_se"], ref[name + "_se"]) / ref[name]
+            rows.append(row)
+    return rows
+
+
+def analyse_onsets(records: dict, saturated: list[dict]) -> list[dict]:
+    """Onsets per grid (seed means), their spread, the linear theory, the changes."""
+    cost = {(r["size"], r["curve"]): r["cost"] for r in saturated if r["observable"] == "peak" and r["pattern"] == "squares"}
+    groups = defaultdict(list)
+    for key, rec in records.items():
+        if key.startswith("onset-"):
+            groups[rec["epsilon"], rec["noise"], rec["disc"], rec["size"]].append(rec)
+    rows = []
+    for (epsilon, noise, disc, size), recs in sorted(groups.items()):
+        values = [r["onset"] for r in recs]
+        row = {
+            "observable": f"onset eps={epsilon:g} {noise} noise",
+            "size": size,
+            "dx": sa.LENGTH / size,
+            "curve": f"{disc} spectral float64",
+            "cost": cost.get((size, f"{disc} spectral float64")),
+            "value": statistics.fmean(values),
+            "scatter": (max(values) - min(values)) / 2,
+            "seeds": len(values),
+            "resolution": max(r["high"] / r["low"] - 1 for r in recs) / 2,
+        }
+        if epsilon == 0:
+            row["alpha_c"] = recs[0]["alpha_c"]
+            row["alpha_linear"] = statistics.fmean(r["alpha_linear"] for r in recs)
+        rows.append(row)
+    for row in rows:  # the change to the next finer grid of the same series
+        finer = [
+            r for r in rows
+            if r["observable"] == row["observable"] and r["curve"] == row["curve"] and r["size"] == 2 * row["size"]
+        ]
+        if finer:
+            row["change_to_finer"] = abs(row["value"] / finer[0]["value"] - 1)
+    return rows
+
+
+def write_csv(path: Path, rows: list[dict]) -> None:
+    columns = []
+    for row in rows:
+        columns += [k for k in row if k not in columns]
+    text = io.StringIO()
+    writer = csv.DictWriter(text, columns, lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: _cell(v) for k, v in row.items()})
+    write_atomic(path, text.getvalue().encode())
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+def points_table(records: dict) -> list[dict]:
+    """Every measured point, one row each (the onset's evaluations flattened)."""
+    rows = []
+    for key, rec in records.items():
+        row = {"key": key} | {k: v for k, v in rec.items() if k != "evaluations"}
+        if "evaluations" in rec:
+            row["evaluations"] = " ".join(f"{a:.4f}:{kind}" for a, kind, _ in rec["evaluations"])
+        rows.append(row)
+    return rows
+
+
+# --- charts ------------------------------------------------------------------------
+COLOURS = {
+    "lattice spectral float64": "C0",
+    "area spectral float64": "C1",
+    "lattice spectral float32": "C2",
+    "area spectral float32": "C3",
+    "lattice spectral-fd float64": "C4",
+    "lattice euler float64": "C5",
+    "lattice runge-kutta float64": "C6",
+    "lattice implicit float64": "C7",
+    "lattice crank-nicolson float64": "C8",
+}
+MARKERS = {64: "o", 128: "s", 256: "^", 512: "D"}
+
+
+def _curves(rows: list[dict], *, per_size: bool = False) -> dict[tuple, list[dict]]:
+    curves = defaultdict(list)
+    for row in rows:
+        if row.get("error") and row.get("cost"):
+            curves[(row["curve"], row["size"]) if per_size else row["curve"]].append(row)
+    return {k: sorted(v, key=lambda r: r["cost"]) for k, v in curves.items()}
+
+
+def _failures(rows: list[dict]) -> str:
+    failed = sorted(
+        {(r["choice"], r["dx"]) for r in rows if r["status"] != "ok"},
+        key=lambda f: (f[0], -f[1]),
+    )
+    return "\n".join(f"failed: {c.split()[1]} at dx={dx:g}" for c, dx in failed)
+
+
+def plot_field(rows: list[dict], path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5), layout="constrained")
+    for i, pattern in enumerate(sa.PATTERNS):
+        mine = [r for r in rows if r["pattern"] == pattern]
+        ax = axes[i, 0]
+        smallest = {}
+        for r in mine:  # the steppers' curves join their fewest substeps per grid
+            if r["steps"] is not None and r["status"] == "ok":
+                k = (r["curve"], r["size"])
+                smallest[k] = min(smallest.get(k, r["steps"]), r["steps"])
+        continuum = [
+            r for r in mine
+            if r["observable"] == "field"
+            and (r["steps"] is None or r["steps"] == smallest.get((r["curve"], r["size"])))
+        ]
+        for curve, pts in _curves(continuum).items():
+            pts = sorted(pts, key=lambda r: -r["dx"])
+            ax.loglog([r["cost"] for r in pts], [r["error"] for r in pts], "-",
+                      color=COLOURS[curve], label=curve)
+            for r in pts:
+                ax.plot(r["cost"], r["error"], MARKERS[r["size"]], color=COLOURS[curve])
+        ax.set_title(f"{pattern}: field after {sa.FIELD_STEPS} steps, against dx = 0.25 area")
+        ax.legend(fontsize=7)
+        ax = axes[i, 1]
+        same = [r for r in mine if r["observable"] == "field-same-grid"]
+        for (curve, size), pts in _curves(same, per_size=True).items():
+            ax.loglog([r["cost"] for r in pts], [r["error"] for r in pts],
+                      "-" + MARKERS[size], color=COLOURS[curve],
+                      label=curve if size == min(MARKERS) else None)
+        ax.text(0.98, 0.02, _failures(mine), transform=ax.transAxes, ha="right",
+                va="bottom", fontsize=7)
+        ax.set_title(f"{pattern}: against spectral-fd (float32: float64) on the same grid")
+        ax.legend(fontsize=7)
+    for ax in axes.flat:
+        ax.set_xlabel("CPU seconds per step")
+        ax.set_ylabel("rms error / rms fluctuation")
+    _marker_note(axes[0, 0])
+    fig.savefig(path, dpi=72)
+    plt.close(fig)
+
+
+def _marker_note(ax) -> None:
+    text = "  ".join(f"{MARKERS[n]} dx={sa.LENGTH / n:g}" for n in MARKERS)
+    ax.annotate(text, (0.01, 1.08), xycoords="axes fraction", fontsize=8)
+
+
+def plot_saturated(rows: list[dict], path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    names = {"wavelength": "wavelength", "peak": "peak density", "case2": "Case-2 fraction"}
+    fig, axes = plt.subplots(2, 3, figsize=(12, 7), layout="constrained")
+    for i, pattern in enumerate(sa.PATTERNS):
+        for j, name in enumerate(OBSERVABLES):
+            ax = axes[i, j]
+            mine = [r for r in rows if r["observable"] == name and r["pattern"] == pattern]
+            for curve, pts in _curves(mine).items():
+                pts = sorted(pts, key=lambda r: -r["dx"])
+                x, y = [r["cost"] for r in pts], [r["error"] for r in pts]
+                ax.errorbar(x, y, yerr=[min(r["error_scatter"], 0.99 * r["error"]) for r in pts],
+                            color=COLOURS[curve], label=curve, lw=1)
+                for r in pts:  # hollow: not resolved by the seeds' scatter
+                    hollow = r["error"] < 2 * r["error_scatter"]
+                    ax.plot(r["cost"], r["error"], MARKERS[r["size"]], color=COLOURS[curve],
+                            mfc="none" if hollow else COLOURS[curve])
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.axhline(0.02, ls=":", color="grey")
+            ax.set_title(f"{pattern}: {names[name]}")
+            ax.set_xlabel("CPU seconds per step")
+            ax.set_ylabel("|mean / reference - 1|")
+    axes[0, 0].legend(fontsize=7)
+    _marker_note(axes[0, 0])
+    fig.savefig(path, dpi=72)
+    plt.close(fig)
+
+
+def plot_onset(rows: list[dict], path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2), layout="constrained")
+    series = defaultdict(list)
+    for r in rows:
+        series[r["observable"], r["curve"]].append(r)
+    styles = {"grid": "-", "smooth": "--"}
+    for (observable, curve), pts in sorted(series.items()):
+        pts = sorted(pts, key=lambda r: -r["dx"])
+        noise = observable.split()[2]
+        eps0 = "eps=0" in observable
+        label = f"{observable.removeprefix('onset ')}, {curve.split()[0]}"
+        ax = axes[0]
+        ax.errorbar([r["dx"] for r in pts], [r["value"] for r in pts],
+                    yerr=[r["scatter"] for r in pts], ls=styles[noise], marker="o",
+                    color=COLOURS[curve], label=label)
+        if eps0:
+            ax.plot([r["dx"] for r in pts], [r["alpha_c"] for r in pts], ":",
+                    color=COLOURS[curve], label=f"alpha_c (linear), {curve.split()[0]}")
+        ax = axes[1] if eps0 else axes[2]
+        if eps0:
+            ref = next(r for r in rows if r["observable"] == observable and r["curve"].startswith("area") and r["dx"] == min(p["dx"] for p in pts))
+            for r in pts:
+                r["error"] = abs(r["value"] / ref["value"] - 1) if r is not ref else None
+            good = [r for r in pts if r["error"] and r["cost"]]
+            ax.loglog([r["cost"] for r in good], [r["error"] for r in good], styles[noise],
+                      color=COLOURS[curve], label=label)
+            for r in good:
+                ax.plot(r["cost"], r["error"], MARKERS[r["size"]], color=COLOURS[curve])
+        else:
+            good = [r for r in pts if r.get("change_to_finer") and r["cost"]]
+            ax.loglog([r["cost"] for r in good], [r["change_to_finer"] for r in good],
+                      styles[noise], color=COLOURS[curve], label=label)
+            for r in good:
+                ax.plot(r["cost"], r["change_to_finer"], MARKERS[r["size"]], color=COLOURS[curve])
+    axes[0].set_xscale("log", base=2)
+    axes[0].set_xlabel("dx")
+    axes[0].set_ylabel("onset alpha")
+    axes[0].set_title("onset alpha (mean over seeds; bars: half their range)")
+    axes[1].set_title("eps = 0: against dx = 0.25 area")
+    axes[1].set_ylabel("|onset / reference - 1|")
+    axes[2].set_title("eps = -3: change to the next finer grid")
+    axes[2].set_ylabel("|onset(dx) / onset(dx/2) - 1|")
+    for ax in axes[1:]:
+        ax.set_xlabel("CPU seconds per step")
+        ax.axhline(0.02, ls=":", color="grey")
+    for ax in axes:
+        ax.legend(fontsize=7)
+    _marker_note(axes[1])
+    fig.savefig(path, dpi=72)
+    plt.close(fig)
+
+
+# --- report ------------------------------------------------------------------------
+def rate(pts: list[dict], x: str, y: str) -> float | None:
+    """Least-squares slope of log y against log x."""
+    pts = [p for p in pts if p.get(y) and p.get(x)]
+    if len(pts) < 2:
+        return None
+    return float(np.polyfit(np.log([p[x] for p in pts]), np.log([p[y] for p in pts]), 1)[0])
+
+
+def report(field_rows: list[dict], sat_rows: list[dict], onset_rows: list[dict]) -> None:
+    """Print the tables the README quotes."""
+    print("\nfield after", sa.FIELD_STEPS, "steps: error against the continuum reference")
+    for pattern in sa.PATTERNS:
+        for curve in COLOURS:
+            pts = [r for r in field_rows if r["observable"] == "field" and r["pattern"] == pattern
+                   and r["curve"] == curve and r["steps"] is None and r["status"] == "ok"]
+            if pts:
+                pts.sort(key=lambda r: -r["dx"])
+                cells = " ".join(f"{r['dx']:g}:{r['error']:.2e}" if r["error"] else f"{r['dx']:g}:ref" for r in pts)
+                costs = " ".join(f"{r['cost'] * 1e3:.3g}" for r in pts)
+                print(f"  {pattern:8s} {curve:30s} {cells}  rate {rate(pts, 'dx', 'error') or 0:.2f}  ms/step {costs}")
+    print("\nfield: error against spectral-fd on the same grid (float32: its float64 twin)")
+    for pattern in sa.PATTERNS:
+        groups = defaultdict(list)
+        for r in field_rows:
+            if r["pattern"] == pattern and r["observable"] == "field-same-grid":
+                groups[r["curve"], r["size"]].append(r)
+        for (curve, size), pts in sorted(groups.items()):
+            pts.sort(key=lambda r: r["steps"] or 0)
+            cells = " ".join(f"{r['steps'] or '-'}:{r['error']:.2e}/{r['cost'] * 1e3:.3g}ms" for r in pts)
+            order = rate(pts, "steps", "error")
+            print(f"  {pattern:8s} {curve:30s} N={size:3d} {cells}" + (f" order {-order:.2f}" if order else ""))
+        failed = [r for r in field_rows if r["pattern"] == pattern and r["status"] != "ok"]
+        for r in failed:
+            print(f"  {pattern:8s} {r['choice']:30s} N={r['size']:3d} {r['status'][:150]}")
+    print("\nsaturated pattern: mean (se) and error against dx = 0.25 area")
+    for pattern in sa.PATTERNS:
+        for name in OBSERVABLES:
+            for curve in COLOURS:
+                pts = sorted((r for r in sat_rows if r["pattern"] == pattern and r["observable"] == name
+                              and r["curve"] == curve and "value" in r), key=lambda r: (-r["dx"], r["steps"] or 0))
+                if pts:
+                    cells = " ".join(
+                        f"{r['dx']:g}:{r['value']:.4g}({r['scatter']:.2g})"
+                        + (f"={r['error']:.1%}" if r.get("error") is not None else "") for r in pts)
+                    print(f"  {pattern:8s} {name:10s} {curve:30s} {cells}")
+    print("\nonsets (mean over seeds, half range; linear theory at eps = 0)")
+    for r in onset_rows:
+        extra = f" alpha_c {r['alpha_c']:.4f} linear(300 steps) {r['alpha_linear']:.4f}" if "alpha_c" in r else ""
+        change = f" change to dx/2 {r['change_to_finer']:.1%}" if r.get("change_to_finer") else ""
+        print(f"  {r['observable']:28s} {r['curve'].split()[0]:8s} dx={r['dx']:<5g} {r['value']:.4f} +- {r['scatter']:.4f}"
+              f" (bisection +- {r['resolution']:.2%}, {r['seeds']} seeds){extra}{change}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path("speed_accuracy_work"),
+                        help="where the points are kept (resumable)")
+    parser.add_argument("--docs", type=Path, default=HERE.parent / "docs",
+                        help="where the CSV files and charts go")
+    parser.add_argument("--sizes", type=int, nargs="+", default=list(sa.SIZES))
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--analyse", action="store_true", help="only analyse --out")
+    args = parser.parse_args()
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
+    sizes = tuple(sorted(args.sizes))
+    start = time.perf_counter()
+    if not args.analyse:
+        run(plan(sizes), args.out, args.workers)
+    records = read(args.out)
+    finest = max(sizes)
+    field_rows = analyse_field(args.out, records, finest)
+    sat_rows = analyse_saturated(records, finest)
+    onset_rows = analyse_onsets(records, sat_rows)
+    args.docs.mkdir(parents=True, exist_ok=True)
+    write_csv(args.docs / "speed_accuracy_points.csv", points_table(records))
+    write_csv(args.docs / "speed_accuracy.csv", field_rows + sat_rows + onset_rows)
+    plot_field(field_rows, args.docs / "speed_accuracy_field.png")
+    plot_saturated(sat_rows, args.docs / "speed_accuracy_saturated.png")
+    plot_onset(onset_rows, args.docs / "speed_accuracy_onset.png")
+    report(field_rows, sat_rows, onset_rows)
+    _logger.info("done in %.0f s", time.perf_counter() - start)
+
+
+if __name__ == "__main__":
+    main()
