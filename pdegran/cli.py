@@ -18,6 +18,8 @@ parameters (--set KEY=VALUE, repeatable):
   conditions.1.alpha=5      one condition (0-based index)
   conditions.1.radius=4     one condition's own R (also diffusion, c)
   radius=6 diffusion=3.65 c=0.7 steps=200 size=64 spacing=1 seed=3   the scene's
+  disc=area diffusion_method=euler diffusion_steps=16 dtype=float32   how the map is
+                            computed (granular scenes; README, speed against accuracy)
   r=1.4 beta=4              coupled map (ccm-*): every condition's r, the filter's beta
   gamma=2.8 omega=3 alpha=0.2 rho0=0.5 dt=0.05   order-parameter model (ta-*)
 negative values work as written: --set epsilon=-3
@@ -43,17 +45,17 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def _assignment(text: str) -> tuple[str, float | int]:
-    """Parse KEY=VALUE with a numeric value."""
+def _assignment(text: str) -> tuple[str, float | int | str]:
+    """Parse KEY=VALUE: a number where VALUE is one, else the name VALUE (the
+    parameter's own check says whether it takes a name, e.g. ``disc=area``)."""
     key, sep, value = text.partition("=")
-    if not sep or not key:
+    if not sep or not key or not value:
         msg = f"expected KEY=VALUE, not {text!r}"
         raise argparse.ArgumentTypeError(msg)
     try:
         number = float(value)
     except ValueError:
-        msg = f"the value of {key} must be a number, not {value!r}"
-        raise argparse.ArgumentTypeError(msg) from None
+        return key, value
     return key, int(number) if number.is_integer() and "." not in value else number
 
 

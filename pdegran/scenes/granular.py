@@ -6,12 +6,17 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from ..models.granular import Condition, GranularPDE
+from ..models.granular.diffusion.base import method_class
+from ..models.granular.disc import check_disc_kind
+from ..validation import check_dtype
 from .base import FinalStateOf, PatchOf, SceneBase, register_scene
 
 
 @dataclass(frozen=True)
 class GranularScene(SceneBase):
-    """A scene of :class:`~pdegran.GranularPDE`: conditions, R, D t_d and c."""
+    """A scene of :class:`~pdegran.GranularPDE`: conditions, R, D t_d and c, and how
+    the map is computed (disc, second stage, precision; README, "Speed against
+    accuracy")."""
 
     radius: float = 6.0
     """float: radius R of the interaction region"""
@@ -19,12 +24,33 @@ class GranularScene(SceneBase):
     """float: D t_d"""
     c: float = 0.7
     """float: quadratic coefficient of G"""
+    disc: str = "lattice"
+    """str: discretization of the interaction disc ("lattice" or "area")"""
+    diffusion_method: str = "spectral"
+    """str: how the second stage is solved (see :class:`~pdegran.GranularPDE`)"""
+    diffusion_steps: int | None = None
+    """int: substeps per map step of py-pde's solvers in the second stage"""
+    dtype: str = "float64"
+    """str: precision of the density ("float64" or "float32")"""
 
     settable: ClassVar[frozenset[str]] = SceneBase.settable | {
         "radius",
         "diffusion",
         "c",
+        "disc",
+        "diffusion_method",
+        "diffusion_steps",
+        "dtype",
     }
+    integer_fields: ClassVar[frozenset[str]] = SceneBase.integer_fields | {
+        "diffusion_steps"
+    }
+    choice_checks: ClassVar[dict[str, Any]] = {
+        "disc": check_disc_kind,
+        "diffusion_method": lambda name: method_class(name) and name,
+        "dtype": lambda name: str(check_dtype(name)),
+    }
+    """dict: the check of each settable field that names a choice"""
     field_bounds: ClassVar[dict[str, dict[str, Any]]] = SceneBase.field_bounds | {
         "radius": {"minimum": 0.0},
         "diffusion": {"minimum": 0.0},
@@ -39,7 +65,24 @@ class GranularScene(SceneBase):
             radius=self.radius,
             diffusion=self.diffusion,
             c=self.c,
+            disc=self.disc,
+            diffusion_method=self.diffusion_method,
+            diffusion_steps=self.diffusion_steps,
         )
+
+    def initial_state(self):
+        """The initial state on the scene's grid, in the scene's precision."""
+        state = super().initial_state()
+        return state if state.dtype == self.dtype else state.copy(dtype=self.dtype)
+
+    def _check_field(self, key: str, value: Any) -> Any:
+        check = self.choice_checks.get(key)
+        if check is None:
+            return super()._check_field(key, value)
+        if not isinstance(value, str):
+            msg = f"{key} must be a name, not {value!r}"
+            raise ValueError(msg)
+        return check(value)
 
 
 HIGH_MOBILITY = Condition(alpha=5, epsilon=-3)

@@ -69,10 +69,29 @@ def test_overrides_set_every_or_one_condition():
     assert [c.radius for c in eq.conditions] == [3, 4]
 
 
+def test_overrides_choose_how_the_map_is_computed():
+    """disc, the second stage's method and substeps and the precision are settable
+    by name and reach the model and the initial state."""
+    scene = get_scene("squares").with_overrides(
+        disc="area", diffusion_method="euler", diffusion_steps=20, dtype="float32"
+    )
+    eq = scene.make_equation()
+    assert (eq.disc, eq.diffusion_method, eq.diffusion_steps) == ("area", "euler", 20)
+    state = scene.initial_state()
+    assert state.dtype == "float32"
+    assert state.data == pytest.approx(get_scene("squares").initial_state().data)
+    eq.make_steps(state)  # the model accepts the float32 state
+
+
 @pytest.mark.parametrize(
     ("overrides", "match"),
     [
         ({"foo": 1}, "Unknown parameter 'foo'"),
+        ({"disc": "disk"}, "disc must be one of"),
+        ({"disc": 1}, "disc must be a name"),
+        ({"diffusion_method": "fft"}, "diffusion_method must be one of"),
+        ({"diffusion_steps": 1.5}, "diffusion_steps must be an integer"),
+        ({"dtype": "float16"}, "float64 or float32"),
         ({"conditions.5.alpha": 1}, "conditions 0..1"),
         ({"alpha": -1}, "alpha must be > 0"),
         ({"steps": 0}, "steps must be >= 1"),
