@@ -108,7 +108,9 @@ def smooth_noise(size: int, seed: int, dtype: str = "float64") -> pde.ScalarFiel
     mm, nn = np.meshgrid(m, m, indexing="ij")
     keep = (mm**2 + nn**2 <= top**2) & ((mm != 0) | (nn != 0))
     rng = np.random.default_rng(seed)
-    coef = np.where(keep, rng.normal(size=keep.shape) + 1j * rng.normal(size=keep.shape), 0)
+    coef = np.where(
+        keep, rng.normal(size=keep.shape) + 1j * rng.normal(size=keep.shape), 0
+    )
     coef *= NOISE_RMS / np.sqrt(np.sum(np.abs(coef) ** 2) / 2)  # rms of the real part
     phase = np.exp(2j * np.pi * np.outer(np.arange(size), m) / size)  # i dx = i L / N
     data = 10.0 + (phase @ coef @ phase.T).real
@@ -160,9 +162,11 @@ def field_point(pattern: str, size: int, choice: dict) -> dict[str, Any]:
         dict: ``{"record": ..., "data": final density or None}``
     """
     choice = Choice(**choice)
-    record = _base(pattern, size, choice) | {"steps": FIELD_STEPS}
+    record = _base(pattern, size, choice) | {"map_steps": FIELD_STEPS}
     try:
-        data, times, _ = run_steps(choice, pattern, mode_field(size, choice.dtype), FIELD_STEPS)
+        data, times, _ = run_steps(
+            choice, pattern, mode_field(size, choice.dtype), FIELD_STEPS
+        )
     except (ValueError, pdegran.MapStepError) as err:  # refused, or failed in a step
         return {"record": record | {"status": _failure(err)}, "data": None}
     record |= {"status": "ok", "cost": float(np.median(times))}
@@ -172,7 +176,7 @@ def field_point(pattern: str, size: int, choice: dict) -> dict[str, Any]:
 def saturated_point(pattern: str, size: int, choice: dict, seed: int) -> dict[str, Any]:
     """Wavelength, peak density and Case-2 fraction after SATURATED_STEPS steps."""
     choice = Choice(**choice)
-    record = _base(pattern, size, choice) | {"seed": seed, "steps": SATURATED_STEPS}
+    record = _base(pattern, size, choice) | {"seed": seed, "map_steps": SATURATED_STEPS}
     start = smooth_noise(size, seed, choice.dtype)
     try:
         data, times, case2 = run_steps(choice, pattern, start, SATURATED_STEPS)

@@ -1,35 +1,45 @@
 """Speed against accuracy: every way to compute the map, its cost and its errors.
 
 For the paper's squares (alpha 3, eps -3) and stripes (alpha 11, eps +3), R = 6,
-D t_d = 3.65, c = 0.7, on the box L = 128 with N = 64, 128, 256, 512 (dx = 2 .. 0.25),
-and for each choice (disc "lattice" or "area"; diffusion "spectral", "spectral-fd"
-or py-pde's time steppers at a few substep counts from the smallest admissible one
-upward; float64 or float32) it measures the cost (median CPU seconds of one step,
-measured in the same run) and the error of the observables:
+D t_d = 3.65, c = 0.7, on the box L = 128 with N = 64, 128, 256 (dx = 2, 1, 0.5) and a
+reference at N = 512 (dx = 0.25), and for each choice (disc "lattice" or "area";
+diffusion "spectral", "spectral-fd" or py-pde's time steppers; float64 or float32)
+it measures the cost (median CPU seconds of one step, measured in the same run) and
+the error of the observables:
 
 - ``field``: the density after 10 steps from the same few cosines (the same initial
   condition at every dx), against dx = 0.25 with the area disc and spectral
   diffusion (the continuum), and against spectral-fd on the same grid (the error of
   the time stepping alone; for float32, against its float64 twin);
-- ``saturated``: wavelength, peak density and Case-2 fraction after 120 steps from
+- ``saturated``: wavelength, peak density and Case-2 fraction after 150 steps from
   smooth random modes (wavelengths >= 8, rms 0.01: the same start at every dx),
-  means over 3 seeds with their scatter, against dx = 0.25 (area, spectral);
+  means over 2 seeds with their scatter, against dx = 0.25 (area, spectral);
 - ``onset``: the onset alpha of flat -> pattern from the paper's grid noise (1e-3)
   by the sweeps' protocol (:func:`pdegran.sweeps.run_point`, 300 steps, bisected to
   1 %) at eps = 0, with the linear theory's alpha_c and onset for the same noise, and
-  at eps = -3 from grid noise and from smooth noise of the same rms.
+  at eps = -3 from grid noise and from smooth noise of the same rms (2 seeds).
+
+What it leaves out, to fit about 40 minutes on two shared cores (model no more than
+a scene needs): dx = 0.25 holds only the reference (and, for the field, the lattice
+disc with spectral diffusion), since one step there costs 15x one at dx = 0.5; the
+time steppers (on the lattice disc, float64) run 1, 2 and 4 times their smallest
+admissible substep count on the coarsest grid, where their order shows, and one
+count on the finer ones (each count compiles for 10-25 s); the saturated patterns
+run the steppers only up to dx = 1; the onsets stop at dx = 0.5 (at dx = 0.25, 300
+steps cost 2 minutes per evaluated alpha).
 
 Every point is a Dask task on :func:`pdegran.sweeps.local_cluster`; its record
 (and, for the field, its final density) is written atomically into ``--out`` as it
 comes back, so an interrupted study continues where it stopped. Then it writes the
 CSV of every point, a summary CSV and the charts into ``--docs``.
 
-Run (about an hour on two shared cores)::
+Run (about 40 minutes on two shared cores)::
 
     NUMBA_NUM_THREADS=1 nice -n 10 python benchmarks/speed_accuracy.py \\
         --out speed_accuracy_work --docs docs > speed_accuracy.log 2>&1 &
 
-``--analyse`` only redraws from ``--out``; ``--sizes 64 128`` runs a small study.
+``--analyse`` only redraws from ``--out``; ``--sizes 64 128`` runs a small study
+(the largest size is the reference), ``--sizes 32`` every choice on one grid.
 """
 
 from __future__ import annotations
@@ -59,14 +69,14 @@ from pdegran.models.granular.diffusion import smallest_diffusion_steps  # noqa: 
 
 _logger = logging.getLogger("speed_accuracy")
 
-SEEDS = (0, 1, 2)
-"""tuple: seeds of the saturated patterns"""
-ONSET_SEEDS = (0, 1)
-"""tuple: seeds of the onset noise (the finest grid: the first only)"""
+SEEDS = (0, 1)
+"""tuple: seeds of the saturated patterns and of the onset noise"""
 STEPPERS = ("euler", "runge-kutta", "implicit", "crank-nicolson")
 """tuple: py-pde's time steppers charted (scipy's BDF is refused beyond 128^2 and
 costs thousands of spectral steps, see the README)"""
-STEP_COST = {64: 3e-4, 128: 3e-3, 256: 4e-2, 512: 0.5}
+REFERENCE = sa.Choice(disc="area")
+"""Choice: the continuum reference, computed on the finest grid only"""
+STEP_COST = {32: 3e-5, 64: 3e-4, 128: 3e-3, 256: 3e-2, 512: 0.45}
 """dict: rough seconds per step, to start the longest points first"""
 
 
@@ -96,17 +106,17 @@ def spatial_choices() -> list[sa.Choice]:
     return [*choices, sa.Choice(method="spectral-fd")]
 
 
-def stepper_choices(size: int, *, all_counts: bool) -> list[sa.Choice]:
+def stepper_choices(
+    size: int, steppers: tuple[str, ...], *, all_counts: bool
+) -> list[sa.Choice]:
     """py-pde's time steppers on the lattice in float64: all substep counts, or one
     (implicit Euler: twice its smallest, the fast iteration; Crank-Nicolson: the
-    explicit bound)."""
+    explicit bound; the others: their smallest)."""
     choices = []
-    for method in STEPPERS:
+    for method in steppers:
         counts = substeps(method, size)
         if not all_counts:
-            counts = [counts[-1] if method == "crank-nicolson" else counts[0]]
-            if method == "implicit":
-                counts = [substeps(method, size)[1]]
+            counts = [counts[{"crank-nicolson": -1, "implicit": 1}.get(method, 0)]]
         choices += [sa.Choice(method=method, steps=s) for s in counts]
     return choices
 
@@ -124,60 +134,95 @@ class Point:
 
 
 def slug(choice: sa.Choice) -> str:
+    """The choice's part of a point's file name."""
     method = choice.method + ("" if choice.steps is None else str(choice.steps))
     return f"{choice.disc}-{method}-{choice.dtype}"
 
 
-def plan(sizes: tuple[int, ...]) -> list[Point]:
-    """Every point of the study (see the module's description)."""
+def plan(
+    sizes: tuple[int, ...],
+    *,
+    observables: tuple[str, ...] = ("field", "saturated", "onset"),
+    steppers: tuple[str, ...] = STEPPERS,
+) -> list[Point]:
+    """Every point of the study (see the module's description).
+
+    The finest of several sizes holds only the reference (and, for the field, the
+    lattice with spectral diffusion); the steppers run all their substep counts on
+    the coarsest grid and one count elsewhere; onsets skip the finest grid. With a
+    single size, every choice runs on it.
+    """
+    finest, coarsest = max(sizes), min(sizes)
+    single = len(sizes) == 1
     points = []
-    finest = max(sizes)
     for size in sizes:
-        steppers_field = stepper_choices(size, all_counts=size < finest)
+        reference_only = size == finest and not single
         for pattern in sa.PATTERNS:
-            for choice in [*spatial_choices(), *steppers_field]:
-                points.append(
-                    Point(
-                        f"field-{pattern}-{size}-{slug(choice)}",
-                        sa.field_point,
-                        (pattern, size, choice.to_dict()),
-                        sa.FIELD_STEPS * STEP_COST[size] * _factor(choice, size),
-                        data=True,
+            if "field" in observables:
+                if reference_only:
+                    choices = [REFERENCE, sa.Choice()]
+                else:
+                    choices = spatial_choices() + stepper_choices(
+                        size, steppers, all_counts=size == coarsest
                     )
-                )
-            saturated = spatial_choices()
-            if size == finest:  # float32 and spectral-fd are charted on coarser grids
-                saturated = [sa.Choice(), sa.Choice(disc="area")]
-            if size <= 128:
-                saturated += stepper_choices(size, all_counts=False)
-            for choice in saturated:
-                for seed in SEEDS:
-                    points.append(
-                        Point(
-                            f"saturated-{pattern}-{size}-{slug(choice)}-s{seed}",
-                            sa.saturated_point,
-                            (pattern, size, choice.to_dict(), seed),
-                            sa.SATURATED_STEPS * STEP_COST[size] * _factor(choice, size),
-                        )
-                    )
-    onsets = [(0.0, disc, "grid") for disc in ("lattice", "area")]
-    onsets += [(-3.0, "lattice", "grid"), (-3.0, "area", "grid")]
-    onsets += [(-3.0, "lattice", "smooth")]
-    for epsilon, disc, noise in onsets:
-        for seed in ONSET_SEEDS:
+                points += [_field(pattern, size, choice) for choice in choices]
+            if "saturated" in observables:
+                if reference_only:
+                    choices = [REFERENCE]
+                else:
+                    choices = spatial_choices()
+                    if size <= 128:
+                        choices += stepper_choices(size, steppers, all_counts=False)
+                points += [
+                    _saturated(pattern, size, choice, seed)
+                    for choice in choices
+                    for seed in SEEDS
+                ]
+    if "onset" in observables:
+        points += onset_plan([s for s in sizes if s < finest or single])
+    return points
+
+
+def _field(pattern: str, size: int, choice: sa.Choice) -> Point:
+    return Point(
+        f"field-{pattern}-{size}-{slug(choice)}",
+        sa.field_point,
+        (pattern, size, choice.to_dict()),
+        sa.FIELD_STEPS * STEP_COST.get(size, 1.0) * _factor(choice, size),
+        data=True,
+    )
+
+
+def _saturated(pattern: str, size: int, choice: sa.Choice, seed: int) -> Point:
+    return Point(
+        f"saturated-{pattern}-{size}-{slug(choice)}-s{seed}",
+        sa.saturated_point,
+        (pattern, size, choice.to_dict(), seed),
+        sa.SATURATED_STEPS * STEP_COST.get(size, 1.0) * _factor(choice, size),
+    )
+
+
+def onset_plan(sizes: list[int]) -> list[Point]:
+    """The onset series: eps = 0 (both discs) and eps = -3 (both discs from grid
+    noise, the lattice from smooth noise); at eps = -3 a grid's bracket starts from
+    the coarser grids' onsets, so it waits for them."""
+    series = [(0.0, disc, "grid") for disc in ("lattice", "area")]
+    series += [(-3.0, "lattice", "grid"), (-3.0, "area", "grid")]
+    series += [(-3.0, "lattice", "smooth")]
+    points = []
+    for epsilon, disc, noise in series:
+        for seed in SEEDS:
             chain: list[str] = []
             for size in sizes:
-                if size == finest and (seed != ONSET_SEEDS[0] or _skip_finest(epsilon, disc, noise)):
-                    continue
                 key = f"onset-e{epsilon:+g}-{size}-{disc}-{noise}-s{seed}"
-                evaluations = 3 if epsilon == 0 else 5
+                evaluations = 4 if epsilon == 0 else 7
                 points.append(
                     Point(
                         key,
                         sa.onset_point,
                         (epsilon, size, disc, seed, noise),
                         # a chain's later points wait: start its head early
-                        1e4 + evaluations * sa.ONSET_STEPS * STEP_COST[size],
+                        1e4 + evaluations * sa.ONSET_STEPS * STEP_COST.get(size, 1.0),
                         after=list(chain) if epsilon != 0 else [],
                     )
                 )
@@ -185,17 +230,11 @@ def plan(sizes: tuple[int, ...]) -> list[Point]:
     return points
 
 
-def _skip_finest(epsilon: float, disc: str, noise: str) -> bool:
-    """Onsets left out at dx = 0.25 (5 evaluations of 300 steps cost 12 minutes):
-    eps = -3 with the area disc and from smooth noise."""
-    return epsilon != 0 and (disc == "area" or noise == "smooth")
-
-
 def _factor(choice: sa.Choice, size: int) -> float:
     """Rough cost of a choice's step relative to the lattice in float64."""
     if choice.steps is None:
         return 1.0
-    return 1.0 + choice.steps * size**2 * 3e-8 / STEP_COST[size]
+    return 1.0 + choice.steps * size**2 * 3e-8 / STEP_COST.get(size, 1.0)
 
 
 # --- running -----------------------------------------------------------------------
@@ -237,9 +276,7 @@ def run(points: list[Point], out: Path, workers: int) -> None:
         futures, keys = {}, {}
         by_key = {p.key: p for p in points}
         for point in todo:  # dependencies first: the plan lists chains in order
-            after = [
-                futures[k] if k in futures else load(out, k) for k in point.after
-            ]
+            after = [futures[k] if k in futures else load(out, k) for k in point.after]
             future = client.submit(
                 point.function,
                 *point.args,
@@ -249,13 +286,14 @@ def run(points: list[Point], out: Path, workers: int) -> None:
                 pure=False,
             )
             futures[point.key], keys[future.key] = future, point.key
-        done = 0
-        for future in as_completed(list(futures.values())):
+        for done, future in enumerate(as_completed(list(futures.values())), 1):
             point = by_key[keys[future.key]]
             save(out, point, future.result())
-            done += 1
             _logger.info(
-                "%4d/%d %s (%.0f s)", done, len(todo), point.key,
+                "%4d/%d %s (%.0f s)",
+                done,
+                len(todo),
+                point.key,
                 time.perf_counter() - start,
             )
             future.release()
@@ -283,7 +321,8 @@ def rms_error(data: np.ndarray, reference: np.ndarray) -> float:
 
 def same_grid_reference(choice: sa.Choice) -> sa.Choice | None:
     """What a choice's time-stepping or precision error is measured against."""
-    if choice.steps is not None or choice.method == "spectral" and choice.disc == "lattice" and choice.dtype == "float64":
+    lattice_spectral = sa.Choice()
+    if choice.steps is not None or choice == lattice_spectral:
         return sa.Choice(disc=choice.disc, method="spectral-fd")
     if choice.dtype == "float32":
         return sa.Choice(disc=choice.disc, method=choice.method)
@@ -357,26 +396,42 @@ def analyse_saturated(records: dict, finest: int) -> list[dict]:
         for name in OBSERVABLES:
             row = _row(name, entry["recs"][0], choice) | {"cost": entry.get("cost")}
             if "cost" not in entry:
-                row["status"] = next(r["status"] for r in entry["recs"] if r["status"] != "ok")
+                row["status"] = next(
+                    r["status"] for r in entry["recs"] if r["status"] != "ok"
+                )
                 rows.append(row)
                 continue
-            row |= {"value": entry[name], "scatter": entry[name + "_se"], "kinds": " ".join(entry["kinds"])}
+            row |= {
+                "value": entry[name],
+                "scatter": entry[name + "_se"],
+                "kinds": " ".join(entry["kinds"]),
+            }
             for label, ref_key in [
                 ("error", (pattern, finest, sa.Choice(disc="area"))),
                 ("error_same_grid", (pattern, size, same_grid_reference(choice))),
             ]:
                 ref = summary.get(ref_key)
-                if ref is None or "cost" not in ref or ref_key == (pattern, size, choice):
+                if (
+                    ref is None
+                    or "cost" not in ref
+                    or ref_key == (pattern, size, choice)
+                ):
                     continue
                 row[label] = abs(entry[name] / ref[name] - 1)
-                row[label + "_scatter"] = math.hypot(entry[name + "_se"], ref[name + "_se"]) / ref[name]
+                row[label + "_scatter"] = (
+                    math.hypot(entry[name + "_se"], ref[name + "_se"]) / ref[name]
+                )
             rows.append(row)
     return rows
 
 
 def analyse_onsets(records: dict, saturated: list[dict]) -> list[dict]:
     """Onsets per grid (seed means), their spread, the linear theory, the changes."""
-    cost = {(r["size"], r["curve"]): r["cost"] for r in saturated if r["observable"] == "peak" and r["pattern"] == "squares"}
+    cost = {
+        (r["size"], r["curve"]): r["cost"]
+        for r in saturated
+        if r["observable"] == "peak" and r["pattern"] == "squares"
+    }
     groups = defaultdict(list)
     for key, rec in records.items():
         if key.startswith("onset-"):
@@ -401,8 +456,11 @@ def analyse_onsets(records: dict, saturated: list[dict]) -> list[dict]:
         rows.append(row)
     for row in rows:  # the change to the next finer grid of the same series
         finer = [
-            r for r in rows
-            if r["observable"] == row["observable"] and r["curve"] == row["curve"] and r["size"] == 2 * row["size"]
+            r
+            for r in rows
+            if r["observable"] == row["observable"]
+            and r["curve"] == row["curve"]
+            and r["size"] == 2 * row["size"]
         ]
         if finer:
             row["change_to_finer"] = abs(row["value"] / finer[0]["value"] - 1)
@@ -435,7 +493,9 @@ def points_table(records: dict) -> list[dict]:
     for key, rec in records.items():
         row = {"key": key} | {k: v for k, v in rec.items() if k != "evaluations"}
         if "evaluations" in rec:
-            row["evaluations"] = " ".join(f"{a:.4f}:{kind}" for a, kind, _ in rec["evaluations"])
+            row["evaluations"] = " ".join(
+                f"{a:.4f}:{kind}" for a, kind, _ in rec["evaluations"]
+            )
         rows.append(row)
     return rows
 
@@ -459,7 +519,9 @@ def _curves(rows: list[dict], *, per_size: bool = False) -> dict[tuple, list[dic
     curves = defaultdict(list)
     for row in rows:
         if row.get("error") and row.get("cost"):
-            curves[(row["curve"], row["size"]) if per_size else row["curve"]].append(row)
+            curves[(row["curve"], row["size"]) if per_size else row["curve"]].append(
+                row
+            )
     return {k: sorted(v, key=lambda r: r["cost"]) for k, v in curves.items()}
 
 
@@ -484,27 +546,56 @@ def plot_field(rows: list[dict], path: Path) -> None:
                 k = (r["curve"], r["size"])
                 smallest[k] = min(smallest.get(k, r["steps"]), r["steps"])
         continuum = [
-            r for r in mine
+            r
+            for r in mine
             if r["observable"] == "field"
-            and (r["steps"] is None or r["steps"] == smallest.get((r["curve"], r["size"])))
+            and (
+                r["steps"] is None
+                or r["steps"] == smallest.get((r["curve"], r["size"]))
+            )
         ]
         for curve, pts in _curves(continuum).items():
             pts = sorted(pts, key=lambda r: -r["dx"])
-            ax.loglog([r["cost"] for r in pts], [r["error"] for r in pts], "-",
-                      color=COLOURS[curve], label=curve)
+            ax.loglog(
+                [r["cost"] for r in pts],
+                [r["error"] for r in pts],
+                "-",
+                color=COLOURS[curve],
+                label=curve,
+            )
             for r in pts:
-                ax.plot(r["cost"], r["error"], MARKERS[r["size"]], color=COLOURS[curve])
-        ax.set_title(f"{pattern}: field after {sa.FIELD_STEPS} steps, against dx = 0.25 area")
+                ax.plot(
+                    r["cost"],
+                    r["error"],
+                    MARKERS.get(r["size"], "x"),
+                    color=COLOURS[curve],
+                )
+        ax.set_title(
+            f"{pattern}: field after {sa.FIELD_STEPS} steps, against dx = 0.25 area"
+        )
         ax.legend(fontsize=7)
         ax = axes[i, 1]
         same = [r for r in mine if r["observable"] == "field-same-grid"]
         for (curve, size), pts in _curves(same, per_size=True).items():
-            ax.loglog([r["cost"] for r in pts], [r["error"] for r in pts],
-                      "-" + MARKERS[size], color=COLOURS[curve],
-                      label=curve if size == min(MARKERS) else None)
-        ax.text(0.98, 0.02, _failures(mine), transform=ax.transAxes, ha="right",
-                va="bottom", fontsize=7)
-        ax.set_title(f"{pattern}: against spectral-fd (float32: float64) on the same grid")
+            ax.loglog(
+                [r["cost"] for r in pts],
+                [r["error"] for r in pts],
+                "-" + MARKERS.get(size, "x"),
+                color=COLOURS[curve],
+                label=curve if size == min(MARKERS) else None,
+            )
+        ax.text(
+            0.98,
+            0.02,
+            _failures(mine),
+            transform=ax.transAxes,
+            ha="right",
+            va="bottom",
+            fontsize=7,
+        )
+        ax.set_title(
+            f"{pattern}: against spectral-fd (float32: float64) on the same grid"
+        )
         ax.legend(fontsize=7)
     for ax in axes.flat:
         ax.set_xlabel("CPU seconds per step")
@@ -522,21 +613,38 @@ def _marker_note(ax) -> None:
 def plot_saturated(rows: list[dict], path: Path) -> None:
     import matplotlib.pyplot as plt
 
-    names = {"wavelength": "wavelength", "peak": "peak density", "case2": "Case-2 fraction"}
+    names = {
+        "wavelength": "wavelength",
+        "peak": "peak density",
+        "case2": "Case-2 fraction",
+    }
     fig, axes = plt.subplots(2, 3, figsize=(12, 7), layout="constrained")
     for i, pattern in enumerate(sa.PATTERNS):
         for j, name in enumerate(OBSERVABLES):
             ax = axes[i, j]
-            mine = [r for r in rows if r["observable"] == name and r["pattern"] == pattern]
+            mine = [
+                r for r in rows if r["observable"] == name and r["pattern"] == pattern
+            ]
             for curve, pts in _curves(mine).items():
                 pts = sorted(pts, key=lambda r: -r["dx"])
                 x, y = [r["cost"] for r in pts], [r["error"] for r in pts]
-                ax.errorbar(x, y, yerr=[min(r["error_scatter"], 0.99 * r["error"]) for r in pts],
-                            color=COLOURS[curve], label=curve, lw=1)
+                ax.errorbar(
+                    x,
+                    y,
+                    yerr=[min(r["error_scatter"], 0.99 * r["error"]) for r in pts],
+                    color=COLOURS[curve],
+                    label=curve,
+                    lw=1,
+                )
                 for r in pts:  # hollow: not resolved by the seeds' scatter
                     hollow = r["error"] < 2 * r["error_scatter"]
-                    ax.plot(r["cost"], r["error"], MARKERS[r["size"]], color=COLOURS[curve],
-                            mfc="none" if hollow else COLOURS[curve])
+                    ax.plot(
+                        r["cost"],
+                        r["error"],
+                        MARKERS.get(r["size"], "x"),
+                        color=COLOURS[curve],
+                        mfc="none" if hollow else COLOURS[curve],
+                    )
             ax.set_xscale("log")
             ax.set_yscale("log")
             ax.axhline(0.02, ls=":", color="grey")
@@ -563,28 +671,67 @@ def plot_onset(rows: list[dict], path: Path) -> None:
         eps0 = "eps=0" in observable
         label = f"{observable.removeprefix('onset ')}, {curve.split()[0]}"
         ax = axes[0]
-        ax.errorbar([r["dx"] for r in pts], [r["value"] for r in pts],
-                    yerr=[r["scatter"] for r in pts], ls=styles[noise], marker="o",
-                    color=COLOURS[curve], label=label)
+        ax.errorbar(
+            [r["dx"] for r in pts],
+            [r["value"] for r in pts],
+            yerr=[r["scatter"] for r in pts],
+            ls=styles[noise],
+            marker="o",
+            color=COLOURS[curve],
+            label=label,
+        )
         if eps0:
-            ax.plot([r["dx"] for r in pts], [r["alpha_c"] for r in pts], ":",
-                    color=COLOURS[curve], label=f"alpha_c (linear), {curve.split()[0]}")
+            ax.plot(
+                [r["dx"] for r in pts],
+                [r["alpha_c"] for r in pts],
+                ":",
+                color=COLOURS[curve],
+                label=f"alpha_c (linear), {curve.split()[0]}",
+            )
         ax = axes[1] if eps0 else axes[2]
         if eps0:
-            ref = next(r for r in rows if r["observable"] == observable and r["curve"].startswith("area") and r["dx"] == min(p["dx"] for p in pts))
+            ref = next(
+                r
+                for r in rows
+                if r["observable"] == observable
+                and r["curve"].startswith("area")
+                and r["dx"] == min(p["dx"] for p in pts)
+            )
             for r in pts:
-                r["error"] = abs(r["value"] / ref["value"] - 1) if r is not ref else None
+                r["error"] = (
+                    abs(r["value"] / ref["value"] - 1) if r is not ref else None
+                )
             good = [r for r in pts if r["error"] and r["cost"]]
-            ax.loglog([r["cost"] for r in good], [r["error"] for r in good], styles[noise],
-                      color=COLOURS[curve], label=label)
+            ax.loglog(
+                [r["cost"] for r in good],
+                [r["error"] for r in good],
+                styles[noise],
+                color=COLOURS[curve],
+                label=label,
+            )
             for r in good:
-                ax.plot(r["cost"], r["error"], MARKERS[r["size"]], color=COLOURS[curve])
+                ax.plot(
+                    r["cost"],
+                    r["error"],
+                    MARKERS.get(r["size"], "x"),
+                    color=COLOURS[curve],
+                )
         else:
             good = [r for r in pts if r.get("change_to_finer") and r["cost"]]
-            ax.loglog([r["cost"] for r in good], [r["change_to_finer"] for r in good],
-                      styles[noise], color=COLOURS[curve], label=label)
+            ax.loglog(
+                [r["cost"] for r in good],
+                [r["change_to_finer"] for r in good],
+                styles[noise],
+                color=COLOURS[curve],
+                label=label,
+            )
             for r in good:
-                ax.plot(r["cost"], r["change_to_finer"], MARKERS[r["size"]], color=COLOURS[curve])
+                ax.plot(
+                    r["cost"],
+                    r["change_to_finer"],
+                    MARKERS.get(r["size"], "x"),
+                    color=COLOURS[curve],
+                )
     axes[0].set_xscale("log", base=2)
     axes[0].set_xlabel("dx")
     axes[0].set_ylabel("onset alpha")
@@ -609,22 +756,42 @@ def rate(pts: list[dict], x: str, y: str) -> float | None:
     pts = [p for p in pts if p.get(y) and p.get(x)]
     if len(pts) < 2:
         return None
-    return float(np.polyfit(np.log([p[x] for p in pts]), np.log([p[y] for p in pts]), 1)[0])
+    return float(
+        np.polyfit(np.log([p[x] for p in pts]), np.log([p[y] for p in pts]), 1)[0]
+    )
 
 
-def report(field_rows: list[dict], sat_rows: list[dict], onset_rows: list[dict]) -> None:
+def report(
+    field_rows: list[dict], sat_rows: list[dict], onset_rows: list[dict]
+) -> None:
     """Print the tables the README quotes."""
-    print("\nfield after", sa.FIELD_STEPS, "steps: error against the continuum reference")
+    print(
+        "\nfield after", sa.FIELD_STEPS, "steps: error against the continuum reference"
+    )
     for pattern in sa.PATTERNS:
         for curve in COLOURS:
-            pts = [r for r in field_rows if r["observable"] == "field" and r["pattern"] == pattern
-                   and r["curve"] == curve and r["steps"] is None and r["status"] == "ok"]
+            pts = [
+                r
+                for r in field_rows
+                if r["observable"] == "field"
+                and r["pattern"] == pattern
+                and r["curve"] == curve
+                and r["steps"] is None
+                and r["status"] == "ok"
+            ]
             if pts:
                 pts.sort(key=lambda r: -r["dx"])
-                cells = " ".join(f"{r['dx']:g}:{r['error']:.2e}" if r["error"] else f"{r['dx']:g}:ref" for r in pts)
+                cells = " ".join(
+                    f"{r['dx']:g}:{r['error']:.2e}"
+                    if r["error"]
+                    else f"{r['dx']:g}:ref"
+                    for r in pts
+                )
                 costs = " ".join(f"{r['cost'] * 1e3:.3g}" for r in pts)
-                print(f"  {pattern:8s} {curve:30s} {cells}  rate {rate(pts, 'dx', 'error') or 0:.2f}  ms/step {costs}")
-    print("\nfield: error against spectral-fd on the same grid (float32: its float64 twin)")
+                order = rate(pts, "dx", "error") or 0
+                print(f"  {pattern:8s} {curve:30s} {cells}  rate {order:.2f}")
+                print(f"  {'':8s} {'':30s} ms/step {costs}")
+    print("\nfield: error against spectral-fd on the same grid (float32: float64)")
     for pattern in sa.PATTERNS:
         groups = defaultdict(list)
         for r in field_rows:
@@ -632,46 +799,104 @@ def report(field_rows: list[dict], sat_rows: list[dict], onset_rows: list[dict])
                 groups[r["curve"], r["size"]].append(r)
         for (curve, size), pts in sorted(groups.items()):
             pts.sort(key=lambda r: r["steps"] or 0)
-            cells = " ".join(f"{r['steps'] or '-'}:{r['error']:.2e}/{r['cost'] * 1e3:.3g}ms" for r in pts)
+            cells = " ".join(
+                f"{r['steps'] or '-'}:{r['error']:.2e}/{r['cost'] * 1e3:.3g}ms"
+                for r in pts
+            )
             order = rate(pts, "steps", "error")
-            print(f"  {pattern:8s} {curve:30s} N={size:3d} {cells}" + (f" order {-order:.2f}" if order else ""))
-        failed = [r for r in field_rows if r["pattern"] == pattern and r["status"] != "ok"]
+            print(
+                f"  {pattern:8s} {curve:30s} N={size:3d} {cells}"
+                + (f" order {-order:.2f}" if order else "")
+            )
+        failed = [
+            r for r in field_rows if r["pattern"] == pattern and r["status"] != "ok"
+        ]
         for r in failed:
-            print(f"  {pattern:8s} {r['choice']:30s} N={r['size']:3d} {r['status'][:150]}")
+            print(
+                f"  {pattern:8s} {r['choice']:30s} N={r['size']:3d} {r['status'][:150]}"
+            )
     print("\nsaturated pattern: mean (se) and error against dx = 0.25 area")
     for pattern in sa.PATTERNS:
         for name in OBSERVABLES:
             for curve in COLOURS:
-                pts = sorted((r for r in sat_rows if r["pattern"] == pattern and r["observable"] == name
-                              and r["curve"] == curve and "value" in r), key=lambda r: (-r["dx"], r["steps"] or 0))
+                pts = sorted(
+                    (
+                        r
+                        for r in sat_rows
+                        if r["pattern"] == pattern
+                        and r["observable"] == name
+                        and r["curve"] == curve
+                        and "value" in r
+                    ),
+                    key=lambda r: (-r["dx"], r["steps"] or 0),
+                )
                 if pts:
                     cells = " ".join(
                         f"{r['dx']:g}:{r['value']:.4g}({r['scatter']:.2g})"
-                        + (f"={r['error']:.1%}" if r.get("error") is not None else "") for r in pts)
+                        + (f"={r['error']:.1%}" if r.get("error") is not None else "")
+                        for r in pts
+                    )
                     print(f"  {pattern:8s} {name:10s} {curve:30s} {cells}")
     print("\nonsets (mean over seeds, half range; linear theory at eps = 0)")
     for r in onset_rows:
-        extra = f" alpha_c {r['alpha_c']:.4f} linear(300 steps) {r['alpha_linear']:.4f}" if "alpha_c" in r else ""
-        change = f" change to dx/2 {r['change_to_finer']:.1%}" if r.get("change_to_finer") else ""
-        print(f"  {r['observable']:28s} {r['curve'].split()[0]:8s} dx={r['dx']:<5g} {r['value']:.4f} +- {r['scatter']:.4f}"
-              f" (bisection +- {r['resolution']:.2%}, {r['seeds']} seeds){extra}{change}")
+        extra = (
+            f" alpha_c {r['alpha_c']:.4f} linear(300 steps) {r['alpha_linear']:.4f}"
+            if "alpha_c" in r
+            else ""
+        )
+        change = (
+            f" change to dx/2 {r['change_to_finer']:.1%}"
+            if r.get("change_to_finer")
+            else ""
+        )
+        print(
+            f"  {r['observable']:28s} {r['curve'].split()[0]:8s} dx={r['dx']:<5g}"
+            f" {r['value']:.4f} +- {r['scatter']:.4f}"
+            f" (bisection +- {r['resolution']:.2%}, {r['seeds']} seeds){extra}{change}"
+        )
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    """Run the study (`argv`: the command line's arguments)."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path("speed_accuracy_work"),
-                        help="where the points are kept (resumable)")
-    parser.add_argument("--docs", type=Path, default=HERE.parent / "docs",
-                        help="where the CSV files and charts go")
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=Path("speed_accuracy_work"),
+        help="where the points are kept (resumable)",
+    )
+    parser.add_argument(
+        "--docs",
+        type=Path,
+        default=HERE.parent / "docs",
+        help="where the CSV files and charts go",
+    )
     parser.add_argument("--sizes", type=int, nargs="+", default=list(sa.SIZES))
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument(
+        "--observables",
+        nargs="+",
+        default=["field", "saturated", "onset"],
+        choices=["field", "saturated", "onset"],
+    )
+    parser.add_argument(
+        "--steppers",
+        nargs="*",
+        default=list(STEPPERS),
+        choices=STEPPERS,
+        help="py-pde's time steppers to chart (none: exact diffusion only)",
+    )
     parser.add_argument("--analyse", action="store_true", help="only analyse --out")
-    args = parser.parse_args()
+    parser.add_argument("--no-charts", action="store_true", help="only the CSV files")
+    args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
     sizes = tuple(sorted(args.sizes))
     start = time.perf_counter()
     if not args.analyse:
-        run(plan(sizes), args.out, args.workers)
+        points = plan(
+            sizes, observables=tuple(args.observables), steppers=tuple(args.steppers)
+        )
+        run(points, args.out, args.workers)
     records = read(args.out)
     finest = max(sizes)
     field_rows = analyse_field(args.out, records, finest)
@@ -680,9 +905,10 @@ def main() -> None:
     args.docs.mkdir(parents=True, exist_ok=True)
     write_csv(args.docs / "speed_accuracy_points.csv", points_table(records))
     write_csv(args.docs / "speed_accuracy.csv", field_rows + sat_rows + onset_rows)
-    plot_field(field_rows, args.docs / "speed_accuracy_field.png")
-    plot_saturated(sat_rows, args.docs / "speed_accuracy_saturated.png")
-    plot_onset(onset_rows, args.docs / "speed_accuracy_onset.png")
+    if not args.no_charts:
+        plot_field(field_rows, args.docs / "speed_accuracy_field.png")
+        plot_saturated(sat_rows, args.docs / "speed_accuracy_saturated.png")
+        plot_onset(onset_rows, args.docs / "speed_accuracy_onset.png")
     report(field_rows, sat_rows, onset_rows)
     _logger.info("done in %.0f s", time.perf_counter() - start)
 

@@ -51,7 +51,5 @@ def test_area_disc_converges_at_second_order():
     whose cut cells err by O(dx^3) each along O(R / dx) of them, O(dx^2) in all. The
     differences of successive grids (dx = 2, 1, 0.5) fall at that order."""
     fields = {size: one_step(size, disc="area") for size in (32, 64, 128)}
-    steps = [
-        np.std(fields[size] - fields[2 * size][::2, ::2]) for size in (32, 64)
-    ]
+    steps = [np.std(fields[size] - fields[2 * size][::2, ::2]) for size in (32, 64)]
     assert order(steps) == pytest.approx(2, abs=0.35)
