@@ -9,7 +9,7 @@ from ..models.granular import Condition, GranularPDE
 from ..models.granular.diffusion.base import method_class
 from ..models.granular.disc import check_disc_kind
 from ..validation import check_dtype
-from .base import FinalStateOf, PatchOf, SceneBase, register_scene
+from .base import FinalStateOf, PatchOf, SceneBase, get_scene, register_scene
 
 
 @dataclass(frozen=True)
@@ -100,6 +100,7 @@ register_scene(
         conditions=(Condition(alpha=3, epsilon=-3),),
         steps=100,
         size=64,
+        disc="area",  # within 2 % of the continuum (README, speed against accuracy)
         expected="squares",
         trackers=("mobility",),
     )
@@ -117,6 +118,8 @@ register_scene(
         steps=200,
         size=96,
         quick_size=48,
+        disc="area",  # within 2 % of the continuum (README, speed against accuracy)
+        dtype="float32",
         expected="stripes",
         trackers=("mobility",),
     )
@@ -192,6 +195,12 @@ register_scene(
         size=64,
         expected="localized",
         trackers=("pattern",),
-        initial=PatchOf("squares", width=4.0, steps=200, center="cell"),
+        # the lattice's squares: the band's edges depend on the disc (README)
+        initial=PatchOf(
+            get_scene("squares").with_overrides(disc="lattice"),
+            width=4.0,
+            steps=200,
+            center="cell",
+        ),
     )
 )

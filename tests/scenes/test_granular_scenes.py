@@ -80,7 +80,8 @@ def test_overrides_choose_how_the_map_is_computed():
     state = scene.initial_state()
     assert state.dtype == "float32"
     assert state.data == pytest.approx(get_scene("squares").initial_state().data)
-    eq.make_steps(state)  # the model accepts the float32 state
+    fourier = scene.with_overrides(diffusion_method="spectral-fd")  # nothing compiles
+    fourier.check(state, fourier.make_equation())  # the model takes float32 states
 
 
 @pytest.mark.parametrize(
