@@ -9,7 +9,7 @@ from ..models.granular import Condition, GranularPDE
 from ..models.granular.diffusion.base import method_class
 from ..models.granular.disc import check_disc_kind
 from ..validation import check_dtype
-from .base import FinalStateOf, PatchOf, SceneBase, get_scene, register_scene
+from .base import FinalStateOf, PatchOf, SceneBase, register_scene
 
 
 @dataclass(frozen=True)
@@ -100,7 +100,6 @@ register_scene(
         conditions=(Condition(alpha=3, epsilon=-3),),
         steps=100,
         size=64,
-        disc="area",  # within 2 % of the continuum (README, speed against accuracy)
         expected="squares",
         trackers=("mobility",),
     )
@@ -195,12 +194,6 @@ register_scene(
         size=64,
         expected="localized",
         trackers=("pattern",),
-        # the lattice's squares: the band's edges depend on the disc (README)
-        initial=PatchOf(
-            get_scene("squares").with_overrides(disc="lattice"),
-            width=4.0,
-            steps=200,
-            center="cell",
-        ),
+        initial=PatchOf("squares", width=4.0, steps=200, center="cell"),
     )
 )
