@@ -71,6 +71,53 @@ def epsilon_range(start: float, stop: float, count: int) -> tuple[float, ...]:
     return tuple(_rounded(v) for v in np.linspace(start, stop, int(count)))
 
 
+def check_templates(templates) -> tuple[dict[str, float], ...]:
+    """The condition templates as a tuple of dicts, after checking their fields."""
+    templates = tuple(dict(t) for t in templates)
+    if not templates:
+        msg = "A sweep needs at least one condition"
+        raise ValueError(msg)
+    for template in templates:
+        unknown = set(template) - CONDITION_FIELDS
+        if unknown:
+            msg = (
+                f"Unknown condition field {sorted(unknown)[0]!r}; known: "
+                f"{', '.join(sorted(CONDITION_FIELDS))}"
+            )
+            raise ValueError(msg)
+    return templates
+
+
+def templated_model(
+    templates: tuple[dict[str, float], ...],
+    epsilon: float,
+    alpha: float,
+    *,
+    radius: float,
+    diffusion: float,
+    c: float,
+) -> GranularPDE:
+    """The map whose conditions are `templates` with unset alpha and epsilon filled in.
+
+    Args:
+        templates (tuple): One dict of :class:`~pdegran.Condition` fields per
+            condition applied in turn (``({},)`` is a single condition)
+        epsilon (float): The epsilon of conditions that set none
+        alpha (float): The alpha of conditions that set none
+        radius (float): R of conditions that set none
+        diffusion (float): D t_d of conditions that set none
+        c (float): c of conditions that set none
+
+    Returns:
+        :class:`~pdegran.GranularPDE`
+    """
+    conditions = [
+        Condition(**({"alpha": alpha, "epsilon": epsilon} | template))
+        for template in templates
+    ]
+    return GranularPDE(conditions=conditions, radius=radius, diffusion=diffusion, c=c)
+
+
 def _float_words(value: float) -> int:
     """The bits of a float as an unsigned integer (an entropy word for seeds)."""
     return int(np.float64(value).view(np.uint64))
@@ -161,18 +208,7 @@ class SweepSpec:
             msg = f"carry_up must be true or false (1 or 0), not {self.carry_up!r}"
             raise ValueError(msg)
         object.__setattr__(self, "carry_up", bool(self.carry_up))
-        templates = tuple(dict(t) for t in self.conditions)
-        if not templates:
-            msg = "A sweep needs at least one condition"
-            raise ValueError(msg)
-        for template in templates:
-            unknown = set(template) - CONDITION_FIELDS
-            if unknown:
-                msg = (
-                    f"Unknown condition field {sorted(unknown)[0]!r}; known: "
-                    f"{', '.join(sorted(CONDITION_FIELDS))}"
-                )
-                raise ValueError(msg)
+        templates = check_templates(self.conditions)
         object.__setattr__(self, "conditions", templates)
         if self.steps % len(templates):
             msg = (
@@ -184,12 +220,10 @@ class SweepSpec:
     # --- the model of one point -------------------------------------------------
     def model(self, epsilon: float, alpha: float) -> GranularPDE:
         """The map at one point of the sweep."""
-        conditions = [
-            Condition(**({"alpha": alpha, "epsilon": epsilon} | template))
-            for template in self.conditions
-        ]
-        return GranularPDE(
-            conditions=conditions,
+        return templated_model(
+            self.conditions,
+            epsilon,
+            alpha,
             radius=self.radius,
             diffusion=self.diffusion,
             c=self.c,

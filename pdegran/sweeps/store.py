@@ -44,7 +44,7 @@ class SweepDirectoryError(ValueError):
     """The output directory holds something the sweep must not overwrite."""
 
 
-def _write_atomic(path: Path, data: bytes) -> None:
+def write_atomic(path: Path, data: bytes) -> None:
     """Write `data` to `path` through a temporary file and a rename."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     tmp.write_bytes(data)
@@ -60,7 +60,7 @@ def _csv_value(value: Any) -> str:
     return repr(value) if isinstance(value, float) else str(value)
 
 
-def _csv(header: list[str], rows: list[list[Any]]) -> bytes:
+def csv_table(header: list[str], rows: list[list[Any]]) -> bytes:
     """CSV text of `rows` under `header`."""
     text = io.StringIO()
     writer = csv.writer(text, lineterminator="\n")
@@ -155,7 +155,7 @@ class SweepStore:
         (self.path / POINTS_DIR).mkdir(parents=True, exist_ok=True)
         if not self.holds_sweep():
             text = json.dumps(_settings(self.spec), indent=2, allow_nan=False)
-            _write_atomic(self.path / SETTINGS_FILE, text.encode())
+            write_atomic(self.path / SETTINGS_FILE, text.encode())
 
     # --- points ------------------------------------------------------------------
     def point_path(self, direction: str, eps_index: int, alpha_index: int) -> Path:
@@ -177,9 +177,9 @@ class SweepStore:
         if keep_state:
             buffer = io.BytesIO()
             np.save(buffer, np.asarray(result["state"]), allow_pickle=False)
-            _write_atomic(path.with_suffix(".npy"), buffer.getvalue())
+            write_atomic(path.with_suffix(".npy"), buffer.getvalue())
         text = json.dumps(result["record"], indent=1, allow_nan=False)
-        _write_atomic(path, text.encode())
+        write_atomic(path, text.encode())
 
     def read_point(
         self, direction: str, eps_index: int, alpha_index: int, *, state: bool = False
@@ -215,14 +215,14 @@ class SweepStore:
         from .plot import phase_diagram
 
         rows = [[record[key] for key in RECORD_FIELDS] for record in records]
-        _write_atomic(self.path / "points.csv", _csv(list(RECORD_FIELDS), rows))
+        write_atomic(self.path / "points.csv", csv_table(list(RECORD_FIELDS), rows))
         transitions = find_transitions(records)
         header = ["epsilon", "transition", "alpha_low", "alpha_high"]
         rows = [[getattr(t, key) for key in header] for t in transitions]
-        _write_atomic(self.path / "transitions.csv", _csv(header, rows))
+        write_atomic(self.path / "transitions.csv", csv_table(header, rows))
         buffer = io.BytesIO()
         figure = phase_diagram(records, transitions, spec=self.spec)
         figure.savefig(buffer, format="png", dpi=120)
         plt.close(figure)
-        _write_atomic(self.path / "phase_diagram.png", buffer.getvalue())
+        write_atomic(self.path / "phase_diagram.png", buffer.getvalue())
         return transitions
