@@ -18,7 +18,11 @@ parameters (--set KEY=VALUE, repeatable):
   conditions.1.alpha=5      one condition (0-based index)
   conditions.1.radius=4     one condition's own R (also diffusion, c)
   radius=6 diffusion=3.65 c=0.7 steps=200 size=64 spacing=1 seed=3   the scene's
+  r=1.4 beta=4              coupled map (ccm-*): every condition's r, the filter's beta
+  gamma=2.8 omega=3 alpha=0.2 rho0=0.5 dt=0.05   order-parameter model (ta-*)
 negative values work as written: --set epsilon=-3
+--steps counts collisions of a map model and units of time of the order-parameter
+model (which py-pde's solver integrates in steps of dt)
 
 examples:
   pdegran scenes
@@ -69,11 +73,34 @@ def _seed(text: str) -> int:
     return int(text)
 
 
+def _add_shared_options(
+    parser: argparse.ArgumentParser, *, resume: str, overwrite: str
+) -> None:
+    """--set, --resume or --overwrite and --no-progress, as `run` and `sweep` have."""
+    parser.add_argument(
+        "--set",
+        type=_assignment,
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="change a parameter (see below)",
+    )
+    existing = parser.add_mutually_exclusive_group()
+    existing.add_argument("--resume", action="store_true", help=resume)
+    existing.add_argument("--overwrite", action="store_true", help=overwrite)
+    parser.add_argument(
+        "--no-progress", action="store_true", help="hide the progress bar"
+    )
+
+
 def make_parser() -> argparse.ArgumentParser:
     """The parser of the ``pdegran`` command."""
     parser = _Parser(
         prog="pdegran",
-        description="Granular pattern formation (Ko, Jeong & Moon) with py-pde",
+        description=(
+            "Patterns of vibrated granular layers with py-pde: the Ko-Jeong-Moon map, "
+            "the continuum coupled map and the order-parameter model"
+        ),
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -86,33 +113,22 @@ def make_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     run.add_argument("scene", help="name of the scene (see 'pdegran scenes')")
-    run.add_argument("--steps", type=_positive_int, help="number of collisions")
+    run.add_argument(
+        "--steps",
+        type=_positive_int,
+        help="collisions of a map model, units of time of a continuous one",
+    )
     run.add_argument(
         "--size", type=_positive_int, help="N for an N x N grid at the scene's spacing"
     )
     run.add_argument("--seed", type=_seed, help="seed of the initial noise")
-    run.add_argument(
-        "--set",
-        type=_assignment,
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="change a parameter (see below)",
-    )
     run.add_argument("--out", default=None, help="output directory (default: SCENE)")
     run.add_argument("--movie", action="store_true", help="also write movie.mp4")
-    existing = run.add_mutually_exclusive_group()
-    existing.add_argument(
-        "--resume",
-        action="store_true",
-        help="continue the run in --out from its last checkpoint (same settings)",
+    _add_shared_options(
+        run,
+        resume="continue the run in --out from its last checkpoint (same settings)",
+        overwrite="replace the results of an earlier run in --out",
     )
-    existing.add_argument(
-        "--overwrite",
-        action="store_true",
-        help="replace the results of an earlier run in --out",
-    )
-    run.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     _add_sweep_parser(sub)
     return parser
 
@@ -248,26 +264,13 @@ def _add_sweep_parser(sub) -> None:
     sweep.add_argument(
         "--scheduler", metavar="ADDRESS", help="use the Dask cluster at ADDRESS instead"
     )
-    again = sweep.add_mutually_exclusive_group()
-    again.add_argument(
-        "--resume", action="store_true", help="continue the sweep in --out"
-    )
-    again.add_argument(
-        "--overwrite", action="store_true", help="replace the sweep in --out"
-    )
     sweep.add_argument(
         "--seed", type=_seed, default=0, help="seed of the sweep (default: 0)"
     )
-    sweep.add_argument(
-        "--set",
-        type=_assignment,
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="change a parameter (see below)",
-    )
-    sweep.add_argument(
-        "--no-progress", action="store_true", help="hide the progress bar"
+    _add_shared_options(
+        sweep,
+        resume="continue the sweep in --out",
+        overwrite="replace the sweep in --out",
     )
 
 

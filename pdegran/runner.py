@@ -16,7 +16,7 @@ from .ffmpeg import matplotlib_ffmpeg
 from .plotting import movie, perspective, shadowgraph
 from .rundir import RunDirectory
 from .storage import DurableFileStorage
-from .trackers import MassTracker, PhaseSnapshotTracker
+from .trackers import PhaseSnapshotTracker
 from .trackers._series import TrackedSeries, json_native
 
 if TYPE_CHECKING:
@@ -51,15 +51,16 @@ def run_scene(
 
     Writes ``run.json`` (the settings), ``trajectory.h5`` (a
     :class:`~pdegran.DurableFileStorage`, read it with :class:`~pde.FileStorage`),
-    ``shadowgraph.png`` and ``perspective.png`` of the last two states (both phases of
-    an f/2 pattern), ``NAME.json`` with the series of each tracker the scene names
-    (e.g. ``mobility.json``), with `make_movie` ``movie.mp4`` of the final phase, and
-    last ``summary.json`` (parameters, classification of each phase, mass drift, Case-2
-    fraction, runtime). Until the run finishes, ``checkpoint/`` holds what it needs to
-    continue exactly after it was killed (`resume`). Bad input leaves nothing behind
-    (a directory created for the run is removed again), and a directory that holds a
-    run is refused unless `resume` or `overwrite` is given: nothing is overwritten by
-    accident.
+    ``shadowgraph.png`` and ``perspective.png`` of both phases of the pattern (the last
+    two states of a map model, +Re psi and -Re psi of the final state of the
+    order-parameter model), ``NAME.json`` with the series of each tracker the scene
+    names (e.g. ``mobility.json``), with `make_movie` ``movie.mp4`` of the final phase,
+    and last ``summary.json`` (parameters, classification of each phase, mass drift,
+    Case-2 fraction, runtime). Until the run finishes, ``checkpoint/`` holds what it
+    needs to continue exactly after it was killed (`resume`). Bad input leaves nothing
+    behind (a directory created for the run is removed again), and a directory that
+    holds a run is refused unless `resume` or `overwrite` is given: nothing is
+    overwritten by accident.
 
     Args:
         scene (:class:`~pdegran.scenes.SceneBase`): The scene, overrides applied
@@ -135,8 +136,10 @@ class _SceneRun:
         trajectory = DurableFileStorage(
             run_dir.path / TRAJECTORY, write_mode="truncate"
         )
-        self.last_pair = PhaseSnapshotTracker(pde.FixedInterrupts([max(steps - 1, 0)]))
-        self.mass = MassTracker(interrupts=interval)
+        # a map's phases are its last two states, a continuous model's the final one
+        last = max(steps - 1, 0) if scene.discrete_time else steps
+        self.last_pair = PhaseSnapshotTracker(pde.FixedInterrupts([last]))
+        self.mass = scene.mass_tracker(interval)
         saved = [trajectory.tracker(interval), self.last_pair, self.mass]
         self.frames = None  # both phases, in memory (saved by the checkpoint)
         if make_movie:
@@ -176,12 +179,13 @@ class _SceneRun:
             ),
             key=lambda item: item[0],
         )
-        times, fields = [t for t, _ in pair], [f for _, f in pair]
-        titles = [_phase_title(eq, t) for t in times]
+        fields = [f for _, f in pair]
+        titles = [_phase_title(eq, t, f, scene) for t, f in pair]
         shadowgraph(fields, titles=titles, filename=out / "shadowgraph.png")
         perspective(fields, titles=titles, filename=out / "perspective.png")
         if self.frames is not None:
-            movie(self.frames.storages[scene.steps % 2], out / MOVIE)
+            phase = scene.steps % 2 if scene.discrete_time else 0
+            movie(self.frames.storages[phase], out / MOVIE)
         for tracker in self.extra:
             if isinstance(tracker, TrackedSeries):
                 tracker.to_file(out / f"{tracker.name}.json")
@@ -196,7 +200,7 @@ class _SceneRun:
             "phases": [
                 {
                     "t": t,
-                    "after": _previous_condition(eq, t),
+                    "after": _previous_condition(eq, t, scene),
                     **_classification(f),
                 }
                 for t, f in pair
@@ -226,20 +230,23 @@ def _files(scene: SceneBase, *, make_movie: bool) -> list[str]:
     return [*files, MOVIE] if make_movie else files
 
 
-def _previous_condition(eq, t: float) -> dict[str, float] | None:
-    """The condition of the step that produced the state at time `t`."""
-    if t < 1:
+def _previous_condition(eq, t: float, scene: SceneBase) -> dict[str, float] | None:
+    """The scene's condition fields of the step that produced the state at `t`."""
+    if t < 1 or not scene.discrete_time:
         return None
     cond = eq.condition_at(t - 1)
-    return {"alpha": cond.alpha, "epsilon": cond.epsilon}
+    return {name: getattr(cond, name) for name in sorted(scene.condition_fields)}
 
 
-def _phase_title(eq, t: float) -> str:
-    """A panel title naming the time and the condition that led to it."""
-    cond = _previous_condition(eq, t)
+def _phase_title(eq, t: float, field: pde.ScalarField, scene: SceneBase) -> str:
+    """A panel title naming the time and the condition (or phase) that led to it."""
+    if not scene.discrete_time:
+        return f"t = {t:g}, {field.label}"
+    cond = _previous_condition(eq, t, scene)
     if cond is None:
         return f"t = {t:g}"
-    return f"t = {t:g}, after alpha = {cond['alpha']:g}, eps = {cond['epsilon']:g}"
+    values = ", ".join(f"{name} = {value:g}" for name, value in cond.items())
+    return f"t = {t:g}, after {values}"
 
 
 def _classification(field: pde.ScalarField) -> dict[str, Any]:

@@ -153,11 +153,15 @@ def test_periodic_state_tracker_finds_period_two(small_state):
 
 
 def test_periodic_state_tracker_finds_period_one_for_a_decaying_state(small_state):
-    """Below onset the flat state is reached: period 1."""
-    tracker = PeriodicStateTracker(interrupts=50, rtol=0.1)
+    """Below onset the flat state is reached: period 1, where flat states count."""
+    tracker = PeriodicStateTracker(interrupts=50, rtol=0.1, skip_flat=False)
     eq = pdegran.GranularPDE(alpha=0.5, epsilon=0, radius=4)
     eq.solve(small_state, t_range=1000, tracker=tracker)
     assert tracker.period == 1
+    tracker = PeriodicStateTracker(interrupts=50, rtol=0.1)  # by default it runs on
+    _, info = eq.solve(small_state, t_range=200, tracker=tracker, ret_info=True)
+    assert tracker.period is None
+    assert info["controller"]["t_final"] == 200
 
 
 def test_mobility_tracker_by_name_uses_solver_info(small_state):
@@ -190,7 +194,7 @@ def test_mobility_tracker_without_model_explains(small_state):
 
 
 def test_trackers_work_with_py_pde_solvers_on_swift_hohenberg():
-    """Under py-pde's own solver the pattern and phase trackers work unchanged."""
+    """Under py-pde's own solver the pattern and phase trackers work."""
     lengths = [16 * np.pi, 28 * np.pi / np.sqrt(3)]  # 8 wavelengths 2 pi along x
     grid = pde.CartesianGrid([[0, length] for length in lengths], 48, periodic=True)
     state = pde.ScalarField.random_normal(grid, std=0.1, rng=np.random.default_rng(1))
@@ -208,6 +212,9 @@ def test_trackers_work_with_py_pde_solvers_on_swift_hohenberg():
     )
     assert pattern.kinds[0] != "stripes"
     assert pattern.kinds[-1] == "stripes"
+    # continuous time: each interrupt files the state's phases at that time, and a
+    # pattern that does not oscillate with the drive shows the same in both
     even, odd = phases.storages
-    np.testing.assert_allclose(even.times, [0, 50, 100])  # 101 lies past the end
-    np.testing.assert_allclose(odd.times, [1, 51])
+    np.testing.assert_allclose(even.times, [0, 50, 100])
+    np.testing.assert_allclose(odd.times, [0, 50, 100])
+    np.testing.assert_array_equal(even[-1].data, odd[-1].data)
