@@ -19,7 +19,8 @@ from .base import (
     register_scene,
     registered_scenes,
 )
-from .granular import GranularScene  # registered first, as the package's first model
+from .granular import GranularScene, OscillonStructure  # registered first
+from .seeds import Excitations, RingedBump
 
 # isort: split
 from .coupled_map import CoupledMapScene
@@ -28,13 +29,16 @@ from .order_parameter import AmplitudeBump, NoisyAmplitude, OrderParameterScene
 __all__ = [
     "AmplitudeBump",
     "CoupledMapScene",
+    "Excitations",
     "FinalStateOf",
     "GaussianBump",
     "GranularScene",
     "NoisyAmplitude",
     "NoisyFlat",
     "OrderParameterScene",
+    "OscillonStructure",
     "PatchOf",
+    "RingedBump",
     "SceneBase",
     "get_scene",
     "register_scene",

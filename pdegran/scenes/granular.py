@@ -7,6 +7,20 @@ from typing import Any, ClassVar
 
 from ..models.granular import Condition, GranularPDE
 from .base import FinalStateOf, PatchOf, SceneBase, register_scene
+from .seeds import Excitations
+
+
+@dataclass(frozen=True)
+class OscillonStructure:
+    """The localized structure a scene ends with, as the tests check it."""
+
+    count: int
+    """int: number of oscillons, counted over two consecutive steps (a period-2
+    oscillon peaks in one of them)"""
+    arrangement: str
+    """str: their arrangement (:attr:`~pdegran.analysis.Oscillons.arrangement`)"""
+    survives: tuple[int, ...] = (0, 1, 2, 3, 4)
+    """tuple: the seeds among 0 to 4 for which the structure stays over the run"""
 
 
 @dataclass(frozen=True)
@@ -19,6 +33,8 @@ class GranularScene(SceneBase):
     """float: D t_d"""
     c: float = 0.7
     """float: quadratic coefficient of G"""
+    structure: OscillonStructure | None = None
+    """:class:`OscillonStructure`: the localized oscillons the run ends with, if any"""
 
     settable: ClassVar[frozenset[str]] = SceneBase.settable | {
         "radius",
@@ -142,7 +158,8 @@ register_scene(
             "a localized chain of period-2 oscillons in the hysteresis band of a "
             "single high-mobility condition (alpha 0.40, eps -3), cut from squares "
             "with a narrow window (sigma 4) around a cell; it stays for seeds 0, 1 and "
-            "3, decays for 2 and 4; single oscillons and dipoles were not found"
+            "3, decays for 2 and 4; single oscillons, dipoles and tetramers: see "
+            "'oscillon', 'dipole' and 'tetramer'"
         ),
         conditions=(Condition(alpha=0.40, epsilon=-3),),
         steps=1000,
@@ -150,5 +167,115 @@ register_scene(
         expected="localized",
         trackers=("pattern",),
         initial=PatchOf("squares", width=4.0, steps=200, center="cell"),
+        structure=OscillonStructure(3, "chain", survives=(0, 1, 3)),
+    )
+)
+
+# Single oscillons, dipoles and tetramers were found by benchmarks/oscillon_search.py
+# (README, "Oscillons and localized structures"); each lives in a narrow window of
+# alpha just above the lowest alpha at which its seed survives. Survival over seeds 0
+# to 4 was checked by running them (tests/scenes/test_oscillon_scenes.py).
+register_scene(
+    GranularScene(
+        name="oscillon",
+        figure="Sec. III",
+        description=(
+            "a single period-2 oscillon (a peak, then a crater in a bright ring) at "
+            "alpha 1.105, eps -1 from a Gaussian bump (10, sigma 3.5); it stays for "
+            "5 of 5 seeds over 1000 steps (and 3000), for alpha 1.08 to 1.12 (1.09 to "
+            "1.12 on 64^2): below the bump decays, above it invades the domain; 48^2 "
+            "is the smallest grid that holds it (on 40^2 its ripples cover half)"
+        ),
+        conditions=(Condition(alpha=1.105, epsilon=-1),),
+        steps=1000,
+        size=48,
+        expected="localized",
+        trackers=("pattern",),
+        initial=Excitations.single(10.0, 3.5),
+        structure=OscillonStructure(1, "single"),
+    )
+)
+register_scene(
+    GranularScene(
+        name="dipole",
+        figure="Sec. III",
+        description=(
+            "a dipole: two bound period-2 oscillons of opposite phase, 7 apart, at "
+            "alpha 1.0075, eps -1, from a bump and a crater 9 apart (15, sigma 2.5); "
+            "it stays for 5 of 5 seeds over 1000 steps (and 3000), for alpha 1.0025 "
+            "to 1.0125: below it decays, above it grows into a chain across the "
+            "domain; 64^2 is the smallest grid that holds it (on 48^2 its ripples "
+            "cover half)"
+        ),
+        conditions=(Condition(alpha=1.0075, epsilon=-1),),
+        steps=1000,
+        size=64,
+        expected="localized",
+        trackers=("pattern",),
+        initial=Excitations.dipole(15.0, 2.5, 9.0),
+        structure=OscillonStructure(2, "dipole"),
+    )
+)
+register_scene(
+    GranularScene(
+        name="tetramer",
+        figure="Sec. III",
+        description=(
+            "a triangular tetramer: one period-2 oscillon with three of the opposite "
+            "phase around it, 7.7 away at 120 degrees, at alpha 0.60, eps -2, from a "
+            "bump with three craters 10 away (15, sigma 2.5); it stays for 5 of 5 "
+            "seeds over 1000 steps (and 3000), for alpha 0.59 to 0.61 (above, the "
+            "seed grows into clusters of 6 and 7); settled, it stays up to alpha "
+            "0.72 (see 'oscillon-nucleation'); 64^2 is the smallest grid that holds "
+            "it (on 48^2 its ripples cover half)"
+        ),
+        conditions=(Condition(alpha=0.60, epsilon=-2),),
+        steps=1000,
+        size=64,
+        expected="localized",
+        trackers=("pattern",),
+        initial=Excitations.tetramer(15.0, 2.5, 10.0),
+        structure=OscillonStructure(4, "tetramer"),
+    )
+)
+register_scene(
+    GranularScene(
+        name="oscillon-nucleation",
+        figure="Sec. III",
+        description=(
+            "growth past the upper stability limit at eps < 0: the settled tetramer "
+            "of 'tetramer' (alpha 0.60) with alpha raised to 0.76 nucleates new "
+            "oscillons next to it (4 until step 20, 5 or 6 at step 40, 14 to 17 at "
+            "step 80, 18 to 21 at step 300) into a disordered cluster of "
+            "oscillons and short stripe segments that covers 79 to 99 % of the "
+            "64^2 domain by step 300 (5 of 5 seeds)"
+        ),
+        conditions=(Condition(alpha=0.76, epsilon=-2),),
+        steps=300,
+        size=64,
+        expected="disordered",
+        grows=True,
+        trackers=("pattern",),
+        initial=FinalStateOf("tetramer"),
+    )
+)
+register_scene(
+    GranularScene(
+        name="oscillon-elongation",
+        figure="Sec. III",
+        description=(
+            "growth at eps > 0, where the search found no stable oscillon: a "
+            "Gaussian bump (20, sigma 3.5) at alpha 3.85, eps +3 is a single "
+            "oscillon (a peak in a dark ring) at step 10, by step 40 it has "
+            "elongated into short stripe segments, which nucleate parallel waves "
+            "beside them until stripes fill the 64^2 domain by step 150 (5 of 5 "
+            "seeds; at alpha 3.80 3 of 5 seeds, at 3.77 it decays)"
+        ),
+        conditions=(Condition(alpha=3.85, epsilon=3),),
+        steps=300,
+        size=64,
+        expected="stripes",
+        trackers=("pattern",),
+        initial=Excitations.single(20.0, 3.5),
     )
 )

@@ -1,0 +1,71 @@
+"""The oscillon scenes keep their structure for the seeds their descriptions name."""
+
+from __future__ import annotations
+
+import numpy as np
+import pde
+import pytest
+
+from pdegran.analysis import classify
+from pdegran.scenes import get_scene, registered_scenes
+from pdegran.sweeps.localized import BURST, LocalizedStructureTracker, census
+
+STRUCTURES = sorted(
+    name
+    for name, scene in registered_scenes().items()
+    if getattr(scene, "structure", None) is not None
+)
+
+
+def test_the_oscillon_structures_are_registered():
+    """A single oscillon, a dipole, a tetramer and the chain."""
+    assert {"oscillon", "dipole", "tetramer", "oscillon-chain"} <= set(STRUCTURES)
+
+
+@pytest.mark.parametrize("name", STRUCTURES)
+def test_structure_survives_for_its_seeds(name):
+    """Over the scene's run, seeds 0 to 4: the ones in `survives` end localized, of
+    period 2, with the number and arrangement of oscillons; the others do not."""
+    scene = get_scene(name)
+    structure = scene.structure
+    for seed in range(5):
+        state, eq = scene.create(seed=seed)
+        tracker = LocalizedStructureTracker(pde.ConstantInterrupts(100, t_start=100))
+        eq.solve(state, t_range=scene.steps + BURST - 1, tracker=[tracker])
+        outcome = tracker.outcome()
+        kept = (
+            outcome.kind == "localized"
+            and outcome.count == structure.count
+            and outcome.arrangement == structure.arrangement
+        )
+        assert kept == (seed in structure.survives), (seed, outcome)
+        if not kept:
+            continue
+        assert outcome.period == 2
+        phases = census(*tracker.states).phases
+        if structure.arrangement in {"dipole", "tetramer"}:  # one against the rest
+            assert sorted(np.unique(phases, return_counts=True)[1]) == [
+                1,
+                structure.count - 1,
+            ]
+
+
+def test_growth_past_the_upper_limit():
+    """A tetramer nucleates oscillons at eps = -2; at eps = +3 one oscillon becomes
+    stripes that fill the domain."""
+    scene = get_scene("oscillon-nucleation")
+    state, eq = scene.create()
+    start = census(state, eq.solve(state, t_range=1, tracker=None))
+    assert (start.count, start.arrangement) == (4, "tetramer")
+    final = eq.solve(state, t_range=scene.steps, tracker=None)
+    after = eq.solve(final, t_range=(scene.steps, scene.steps + 1), tracker=None)
+    assert census(final, after).count > 3 * start.count
+    assert classify(final).coverage > 0.75
+
+    scene = get_scene("oscillon-elongation")
+    state, eq = scene.create()
+    early = eq.solve(state, t_range=10, tracker=None)
+    found = census(early, eq.solve(early, t_range=(10, 11), tracker=None))
+    assert (found.count, classify(early).coverage < 0.5) == (1, True)
+    result = classify(eq.solve(early, t_range=(10, scene.steps), tracker=None))
+    assert (result.kind, result.coverage) == ("stripes", 1.0)
