@@ -226,8 +226,8 @@ register_scene(
             "bump with three craters 10 away (15, sigma 2.5); it stays for 5 of 5 "
             "seeds over 1000 steps (and 3000), for alpha 0.59 to 0.61 (above, the "
             "seed grows into clusters of 6 and 7); settled, it still stays at alpha "
-            "0.72 (1000 steps) and grows at 0.76 ('oscillon-nucleation'); 64^2 is the smallest grid that holds "
-            "it (on 48^2 its ripples cover half)"
+            "0.72 (1000 steps) and grows at 0.76 ('oscillon-nucleation'); 64^2 is "
+            "the smallest grid that holds it (on 48^2 its ripples cover half)"
         ),
         conditions=(Condition(alpha=0.60, epsilon=-2),),
         steps=1000,
