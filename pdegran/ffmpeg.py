@@ -5,16 +5,17 @@ py-pde writes movies through two programs that look for ffmpeg differently:
 ``"ffmpeg"`` looked up on the PATH) and :class:`pde.MovieStorage` through ffmpeg-python,
 which always runs ``ffmpeg`` from the PATH. When no ffmpeg is on the PATH,
 :func:`provide_ffmpeg` (called when pdegran is imported) links the wheel's binary as
-``ffmpeg`` in a private directory and puts that directory at the front of the process's
-PATH, which serves both, and the processes this one starts. An ffmpeg that is configured
-(on the PATH, or named by ``animation.ffmpeg_path``) is never overridden. Reading a
-:class:`pde.MovieStorage` back also needs ``ffprobe``, which the wheel does not carry:
-that needs an FFmpeg installation.
+``ffmpeg`` in a folder of the user's cache and puts that folder at the front of the
+process's PATH, which serves both, and the processes this one starts. An ffmpeg that
+is configured (on the PATH, or named by ``animation.ffmpeg_path``) is never
+overridden. Reading a :class:`pde.MovieStorage` back also needs ``ffprobe``, which the
+wheel does not carry: that needs an FFmpeg installation.
 """
 
 from __future__ import annotations
 
 import atexit
+import hashlib
 import logging
 import os
 import shutil
@@ -60,28 +61,54 @@ def wheel_ffmpeg() -> str | None:
     return str(binaries[0]) if len(binaries) == 1 else None
 
 
-def provide_ffmpeg() -> str | None:
-    """Put the wheel's ffmpeg on the PATH unless an ffmpeg is found there already.
+def _link_folder(binary: str) -> Path | None:
+    """A folder holding ``ffmpeg`` as a link to ``binary``, made once and kept.
 
-    The link lives in a private temporary directory that is removed when the process
-    ends; the directory goes first on the PATH of this process (and so of the
-    processes it starts).
-
-    Returns:
-        str: the private directory added to the PATH, or None if nothing was done
+    The folder lies in the user's cache (``$XDG_CACHE_HOME`` or ``~/.cache``), named
+    after the binary, so that processes share it and a killed process leaves nothing
+    behind; the link is made under a unique name and renamed into place, which is
+    atomic when workers start at once. Where the cache cannot be written, a private
+    temporary folder is used and removed when the process ends.
     """
-    if shutil.which("ffmpeg") is not None:
-        return None  # configured: ffmpeg-python and matplotlib's default find it
-    binary = wheel_ffmpeg()
-    if binary is None:
-        return None
+    digest = hashlib.sha1(binary.encode(), usedforsecurity=False).hexdigest()[:12]
+    cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    folder = cache / "pdegran" / f"ffmpeg-{digest}"
+    link = folder / EXECUTABLE
+    try:
+        if not (link.is_symlink() and os.readlink(link) == binary):
+            folder.mkdir(parents=True, exist_ok=True)
+            partial = folder / f".{EXECUTABLE}.{os.getpid()}"
+            partial.unlink(missing_ok=True)
+            partial.symlink_to(binary)
+            os.replace(partial, link)
+        return folder
+    except OSError:
+        _logger.debug("Could not link %s into %s", binary, folder)
     folder = Path(tempfile.mkdtemp(prefix="pdegran-ffmpeg-"))
     atexit.register(shutil.rmtree, folder, ignore_errors=True)
     try:
         (folder / EXECUTABLE).symlink_to(binary)
     except OSError:  # no symbolic links (e.g. Windows without privileges)
-        shutil.rmtree(folder, ignore_errors=True)
         _logger.debug("Could not link %s into %s", binary, folder)
+        return None
+    return folder
+
+
+def provide_ffmpeg() -> str | None:
+    """Put the wheel's ffmpeg on the PATH unless an ffmpeg is found there already.
+
+    The link to the binary lives in a folder of the user's cache (see
+    :func:`_link_folder`); the folder goes first on the PATH of this process (and so
+    of the processes it starts).
+
+    Returns:
+        str: the folder added to the PATH, or None if nothing was done
+    """
+    if shutil.which("ffmpeg") is not None:
+        return None  # configured: ffmpeg-python and matplotlib's default find it
+    binary = wheel_ffmpeg()
+    folder = None if binary is None else _link_folder(binary)
+    if folder is None:
         return None
     os.environ["PATH"] = os.pathsep.join([str(folder), os.environ.get("PATH", "")])
     _logger.debug("Put %s on the PATH as ffmpeg (through %s)", binary, folder)

@@ -6,6 +6,7 @@ import os
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import imageio_ffmpeg
 import matplotlib as mpl
@@ -14,11 +15,12 @@ import pytest
 from pdegran.ffmpeg import matplotlib_ffmpeg, provide_ffmpeg, wheel_ffmpeg
 
 MOVIES = """
+import os
 import shutil
 import pde
 import pdegran
 
-assert shutil.which("ffmpeg").startswith(pdegran.ffmpeg.tempfile.gettempdir())
+assert os.path.samefile(shutil.which("ffmpeg"), pdegran.ffmpeg.wheel_ffmpeg())
 grid = pde.CartesianGrid([[0, 16], [0, 16]], 16, periodic=True)
 state = pdegran.initial_state(grid, seed=0)
 eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=3)
@@ -41,14 +43,17 @@ def path_without_ffmpeg() -> str:
         folder
         for folder in folders
         if not any(shutil.which(name, path=folder) for name in ("ffmpeg", "ffprobe"))
-        and "pdegran-ffmpeg-" not in folder
     )
 
 
 @pytest.mark.slow
 def test_py_pde_movies_work_without_system_ffmpeg(tmp_path):
     """pde.movie of one phase, and pde.MovieStorage as the phases tracker's storages."""
-    env = os.environ | {"PATH": path_without_ffmpeg(), "MPLBACKEND": "agg"}
+    env = os.environ | {
+        "PATH": path_without_ffmpeg(),
+        "MPLBACKEND": "agg",
+        "XDG_CACHE_HOME": str(tmp_path / "cache"),
+    }
     env.pop("IMAGEIO_FFMPEG_EXE", None)
     out = subprocess.run(
         [sys.executable, "-c", MOVIES],
@@ -67,15 +72,34 @@ def test_py_pde_movies_work_without_system_ffmpeg(tmp_path):
 
 
 def test_wheel_binary_goes_first_on_the_path(monkeypatch, tmp_path):
-    """Without ffmpeg on the PATH, a private link to the wheel's binary is added."""
+    """Without ffmpeg on the PATH, a link to the wheel's binary in the user's cache is
+    put first; later processes reuse it, so a killed one leaves nothing behind."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    monkeypatch.delenv("IMAGEIO_FFMPEG_EXE", raising=False)
+    folders = []
+    for _ in range(2):
+        monkeypatch.setenv("PATH", str(tmp_path))
+        folders.append(provide_ffmpeg())
+        assert os.environ["PATH"].split(os.pathsep)[0] == folders[-1]
+        found = shutil.which("ffmpeg")
+        assert os.path.samefile(found, imageio_ffmpeg.get_ffmpeg_exe())
+        assert os.path.samefile(found, wheel_ffmpeg())
+    assert folders[0] == folders[1]
+    assert Path(folders[0]).parent == tmp_path / "cache" / "pdegran"
+    assert sorted(os.listdir(folders[0])) == ["ffmpeg"]
+
+
+def test_unwritable_cache_falls_back_to_a_private_folder(monkeypatch, tmp_path):
+    """Where the cache cannot be written, the link goes into a temporary folder."""
+    blocked = tmp_path / "not-a-folder"
+    blocked.write_text("")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocked))
     monkeypatch.setenv("PATH", str(tmp_path))
     monkeypatch.delenv("IMAGEIO_FFMPEG_EXE", raising=False)
     folder = provide_ffmpeg()
     try:
-        assert os.environ["PATH"].split(os.pathsep)[0] == folder
-        found = shutil.which("ffmpeg")
-        assert os.path.samefile(found, imageio_ffmpeg.get_ffmpeg_exe())
-        assert os.path.samefile(found, wheel_ffmpeg())
+        assert Path(folder).name.startswith("pdegran-ffmpeg-")
+        assert os.path.samefile(shutil.which("ffmpeg"), wheel_ffmpeg())
     finally:
         shutil.rmtree(folder)
 
