@@ -10,6 +10,8 @@ from pdegran.analysis import classify
 from pdegran.scenes import get_scene, registered_scenes
 from pdegran.sweeps.localized import BURST, LocalizedStructureTracker, census
 
+pytestmark = pytest.mark.slow  # five seeds of 1000 steps per structure
+
 STRUCTURES = sorted(
     name
     for name, scene in registered_scenes().items()
