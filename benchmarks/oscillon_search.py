@@ -1,7 +1,7 @@
 """Search for period-2 oscillons, dipoles and tetramers in the hysteresis band.
 
 Every trial puts a localized seed on the paper's noisy flat layer (64^2, L = 64) and
-runs the map; :class:`~pdegran.sweeps.localized.LocalizedStructureTracker` says what
+runs the map; :class:`~pdegran.trackers.LocalizedStructureTracker` says what
 the seed became (decayed, invaded the domain, unsettled, drifted, or localized with n
 oscillons and their arrangement), from a census of the oscillons of two consecutive
 steps every 100 steps. The search runs in four stages on Dask (trials are plain tasks,
@@ -53,8 +53,9 @@ from typing import Any
 import numpy as np
 
 from pdegran.sweeps import SweepSpec, run_sweep
-from pdegran.sweeps.localized import OUTCOMES, Trial, run_trial
+from pdegran.sweeps.localized import Trial, run_trial
 from pdegran.sweeps.store import csv_table, write_atomic
+from pdegran.trackers.localized import OUTCOMES
 
 _logger = logging.getLogger("oscillon_search")
 

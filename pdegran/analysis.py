@@ -16,6 +16,8 @@ apply to patterns of any size and on any grid spacing.
    dominant_wavelength
    classify
    find_oscillons
+   census
+   structure_centre
    period
    pattern_field
 """
@@ -35,12 +37,14 @@ __all__ = [
     "Oscillons",
     "PatternClass",
     "StructureFactor",
+    "census",
     "classify",
     "dominant_wavelength",
     "find_oscillons",
     "is_flat",
     "pattern_field",
     "period",
+    "structure_centre",
     "structure_factor",
 ]
 
@@ -852,3 +856,66 @@ def period(states: Sequence, *, rtol: float = 0.1) -> int | None:
         if change(p, window) <= rtol * change(1, window):
             return p
     return None
+
+
+def census(first, second) -> Oscillons:
+    """The oscillons of a period-2 cycle, from two consecutive states.
+
+    Each oscillon peaks in one of the two states: the excitations above the
+    background that :func:`~pdegran.analysis.find_oscillons` finds in `first` get
+    phase +1, those in `second` phase -1. Craters are not counted: a crater is
+    bounded by the emptied state, so it reaches about half the height of a peak and
+    may lie below the detection level, while its peak in the other phase does not.
+    Nor are rings: the crater phase of an oscillon is often surrounded by a ring
+    above the level, an excitation whose centre lies in the crater; only
+    excitations that are higher than the background at their centre count.
+
+    Args:
+        first: A state (:class:`~pde.fields.ScalarField` or 2-D array with unit
+            spacing, as for ``find_oscillons``)
+        second: The state one step later
+
+    Returns:
+        :class:`~pdegran.analysis.Oscillons`: positions, phases and radii of both
+        states' peaks, whose ``arrangement`` is that of the whole structure
+    """
+    positions, phases, radii = [], [], []
+    for sign, state in ((1, first), (-1, second)):
+        found = find_oscillons(state)
+        peaks = (found.phases > 0) & _raised_at(state, found.positions)
+        positions.append(found.positions[peaks])
+        phases.append(np.full(peaks.sum(), sign))
+        radii.append(found.radii[peaks])
+    return Oscillons(
+        positions=np.concatenate(positions),
+        phases=np.concatenate(phases),
+        radii=np.concatenate(radii),
+        box=found.box,
+    )
+
+
+def _raised_at(state, positions: np.ndarray) -> np.ndarray:
+    """Whether the density at each position (its nearest cell) exceeds the median."""
+    data = np.asarray(getattr(state, "data", state), dtype=float)
+    grid = getattr(state, "grid", None)
+    if grid is None:
+        origin, spacing = np.zeros(2), np.ones(2)
+    else:
+        spacing = np.asarray(grid.discretization, dtype=float)
+        origin = np.array([b[0] for b in grid.axes_bounds]) + spacing / 2
+    cells = np.round((positions - origin) / spacing).astype(int) % data.shape
+    return data[cells[:, 0], cells[:, 1]] > np.median(data)
+
+
+def structure_centre(oscillons: Oscillons) -> np.ndarray:
+    """The centre of a structure on the periodic box: the circular mean per axis.
+
+    Args:
+        oscillons (:class:`~pdegran.analysis.Oscillons`): At least one oscillon
+
+    Returns:
+        :class:`~numpy.ndarray`: (2,) the centre, in the box's coordinates
+    """
+    angle = 2 * np.pi * oscillons.positions / oscillons.box
+    mean = np.arctan2(np.sin(angle).mean(axis=0), np.cos(angle).mean(axis=0))
+    return np.mod(mean, 2 * np.pi) * oscillons.box / (2 * np.pi)

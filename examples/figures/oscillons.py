@@ -13,10 +13,9 @@ Writes ``oscillon.png``, ``dipole.png``, ``tetramer.png``,
 
 import pde
 
-from pdegran.analysis import classify
+from pdegran.analysis import census, classify
 from pdegran.plotting import shadowgraph
 from pdegran.scenes import get_scene
-from pdegran.sweeps.localized import census
 
 # the localized structures: both phases of the period-2 cycle
 for name in ("oscillon", "dipole", "tetramer"):

@@ -6,9 +6,9 @@ import numpy as np
 import pde
 import pytest
 
-from pdegran.analysis import classify
+from pdegran.analysis import census, classify
 from pdegran.scenes import get_scene, registered_scenes
-from pdegran.sweeps.localized import BURST, LocalizedStructureTracker, census
+from pdegran.trackers.localized import BURST, LocalizedStructureTracker
 
 pytestmark = pytest.mark.slow  # five seeds of 1000 steps per structure
 
