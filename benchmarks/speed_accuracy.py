@@ -536,6 +536,8 @@ def _failures(rows: list[dict]) -> str:
 def plot_field(rows: list[dict], path: Path) -> None:
     import matplotlib.pyplot as plt
 
+    plt.rc("axes", titlesize=9)
+
     fig, axes = plt.subplots(2, 2, figsize=(10, 7.5), layout="constrained")
     for i, pattern in enumerate(sa.PATTERNS):
         mine = [r for r in rows if r["pattern"] == pattern]
@@ -613,6 +615,8 @@ def _marker_note(ax) -> None:
 def plot_saturated(rows: list[dict], path: Path) -> None:
     import matplotlib.pyplot as plt
 
+    plt.rc("axes", titlesize=9)
+
     names = {
         "wavelength": "wavelength",
         "peak": "peak density",
@@ -659,6 +663,8 @@ def plot_saturated(rows: list[dict], path: Path) -> None:
 
 def plot_onset(rows: list[dict], path: Path) -> None:
     import matplotlib.pyplot as plt
+
+    plt.rc("axes", titlesize=9)
 
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.2), layout="constrained")
     series = defaultdict(list)
@@ -736,7 +742,8 @@ def plot_onset(rows: list[dict], path: Path) -> None:
     axes[0].set_xlabel("dx")
     axes[0].set_ylabel("onset alpha")
     axes[0].set_title("onset alpha (mean over seeds; bars: half their range)")
-    axes[1].set_title("eps = 0: against dx = 0.25 area")
+    finest = min((r["dx"] for r in rows), default=0)
+    axes[1].set_title(f"eps = 0: against dx = {finest:g} area")
     axes[1].set_ylabel("|onset / reference - 1|")
     axes[2].set_title("eps = -3: change to the next finer grid")
     axes[2].set_ylabel("|onset(dx) / onset(dx/2) - 1|")
