@@ -707,37 +707,17 @@ def plot_onset(rows: list[dict], path: Path) -> None:
                 r["error"] = (
                     abs(r["value"] / ref["value"] - 1) if r is not ref else None
                 )
-            good = [r for r in pts if r["error"] and r["cost"]]
-            ax.loglog(
-                [r["cost"] for r in good],
-                [r["error"] for r in good],
-                styles[noise],
-                color=COLOURS[curve],
-                label=label,
-            )
-            for r in good:
-                ax.plot(
-                    r["cost"],
-                    r["error"],
-                    MARKERS.get(r["size"], "x"),
-                    color=COLOURS[curve],
-                )
-        else:
-            good = [r for r in pts if r.get("change_to_finer") and r["cost"]]
-            ax.loglog(
-                [r["cost"] for r in good],
-                [r["change_to_finer"] for r in good],
-                styles[noise],
-                color=COLOURS[curve],
-                label=label,
-            )
-            for r in good:
-                ax.plot(
-                    r["cost"],
-                    r["change_to_finer"],
-                    MARKERS.get(r["size"], "x"),
-                    color=COLOURS[curve],
-                )
+        y = "error" if eps0 else "change_to_finer"
+        good = [r for r in pts if r.get(y) and r["cost"]]
+        ax.loglog(
+            [r["cost"] for r in good],
+            [r[y] for r in good],
+            styles[noise],
+            color=COLOURS[curve],
+            label=label,
+        )
+        for r in good:
+            ax.plot(r["cost"], r[y], MARKERS.get(r["size"], "x"), color=COLOURS[curve])
     axes[0].set_xscale("log", base=2)
     axes[0].set_xlabel("dx")
     axes[0].set_ylabel("onset alpha")
