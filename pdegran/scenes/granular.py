@@ -63,7 +63,7 @@ class GranularScene(SceneBase):
     }
     choice_checks: ClassVar[dict[str, Any]] = {
         "disc": check_disc_kind,
-        "diffusion_method": lambda name: method_class(name) and name,
+        "diffusion_method": lambda name: method_class(name).name,
         "dtype": lambda name: str(check_dtype(name)),
     }
     """dict: the check of each settable field that names a choice"""
@@ -92,6 +92,7 @@ class GranularScene(SceneBase):
         return state if state.dtype == self.dtype else state.copy(dtype=self.dtype)
 
     def _check_field(self, key: str, value: Any) -> Any:
+        """Check a new value; the choices must be names the model knows."""
         check = self.choice_checks.get(key)
         if check is None:
             return super()._check_field(key, value)
