@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
+from pde import ScalarField
+
 from ..models.granular import Condition, GranularPDE
 from ..models.granular.diffusion.base import method_class
 from ..models.granular.disc import check_disc_kind
@@ -89,7 +91,10 @@ class GranularScene(SceneBase):
     def initial_state(self):
         """The initial state on the scene's grid, in the scene's precision."""
         state = super().initial_state()
-        return state if state.dtype == self.dtype else state.copy(dtype=self.dtype)
+        if state.dtype == self.dtype:
+            return state
+        # not state.copy(dtype=...): that also casts py-pde's unset ghost cells
+        return ScalarField(state.grid, state.data, label=state.label, dtype=self.dtype)
 
     def _check_field(self, key: str, value: Any) -> Any:
         """Check a new value; the choices must be names the model knows."""
