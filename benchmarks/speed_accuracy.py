@@ -575,7 +575,7 @@ def plot_field(rows: list[dict], path: Path) -> None:
         ax.set_title(
             f"{pattern}: field after {sa.FIELD_STEPS} steps, against dx = 0.25 area"
         )
-        ax.legend(fontsize=7)
+        _legend(ax)
         ax = axes[i, 1]
         same = [r for r in mine if r["observable"] == "field-same-grid"]
         for (curve, size), pts in _curves(same, per_size=True).items():
@@ -598,13 +598,19 @@ def plot_field(rows: list[dict], path: Path) -> None:
         ax.set_title(
             f"{pattern}: against spectral-fd (float32: float64) on the same grid"
         )
-        ax.legend(fontsize=7)
+        _legend(ax)
     for ax in axes.flat:
         ax.set_xlabel("CPU seconds per step")
         ax.set_ylabel("rms error / rms fluctuation")
     _marker_note(axes[0, 0])
     fig.savefig(path, dpi=72)
     plt.close(fig)
+
+
+def _legend(ax) -> None:
+    """A legend of the curves drawn (none on an empty panel)."""
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7)
 
 
 def _marker_note(ax) -> None:
@@ -655,7 +661,7 @@ def plot_saturated(rows: list[dict], path: Path) -> None:
             ax.set_title(f"{pattern}: {names[name]}")
             ax.set_xlabel("CPU seconds per step")
             ax.set_ylabel("|mean / reference - 1|")
-    axes[0, 0].legend(fontsize=7)
+    _legend(axes[0, 0])
     _marker_note(axes[0, 0])
     fig.savefig(path, dpi=72)
     plt.close(fig)
@@ -731,7 +737,7 @@ def plot_onset(rows: list[dict], path: Path) -> None:
         ax.set_xlabel("CPU seconds per step")
         ax.axhline(0.02, ls=":", color="grey")
     for ax in axes:
-        ax.legend(fontsize=7)
+        _legend(ax)
     _marker_note(axes[1])
     fig.savefig(path, dpi=72)
     plt.close(fig)
