@@ -6,8 +6,10 @@ into a fresh directory. The cluster's start (seconds) and the workers' first loa
 of the numba kernel are excluded: the workers are warmed with one step before timing,
 and the start is reported separately. Prints the median wall time per worker count,
 the workers' CPU time per point and the cores they got (CPU time over wall time: on
-a machine busy with other work, two workers get less than two cores), the ratio of 1
-worker over N per repeat and its median, and the load average.
+a machine busy with other work, two workers get less than two cores), the CPU time of
+the rest of the sweep (this process: the client, the scheduler, the nannies and the
+writing of each point), which on two cores competes with two workers, the ratio of
+1 worker over N per repeat and its median, and the load average.
 
 The default is a reduced Fig. 4 (64^2, alpha step 1, 100 steps per point); the full
 default sweep is ``--alpha=0.1:12:0.1 --steps 300 --size 128`` (tens of minutes per
@@ -37,14 +39,16 @@ def _warm() -> int:
 
 
 def _cpu_seconds() -> float:
-    """CPU time (user + system) of this worker process so far."""
+    """CPU time (user + system) of the calling process so far."""
     usage = resource.getrusage(resource.RUSAGE_SELF)
     return usage.ru_utime + usage.ru_stime
 
 
 def timed_sweep(spec, workers: int) -> dict[str, float]:
     """Start a cluster of `workers`, warm it, run the sweep; return the start time,
-    the sweep's wall time, the workers' CPU time and the number of points."""
+    the sweep's wall time, the CPU time of the workers and of this process (the
+    client, the scheduler, the nannies and the writing of the results), and the
+    number of points."""
     from distributed import Client
 
     from pdegran.sweeps import local_cluster, run_sweep
@@ -53,15 +57,18 @@ def timed_sweep(spec, workers: int) -> dict[str, float]:
     with local_cluster(workers) as cluster, Client(cluster) as client:
         client.run(_warm)
         cpu = sum(client.run(_cpu_seconds).values())
+        own = _cpu_seconds()
         ready = time.perf_counter()
         with tempfile.TemporaryDirectory() as out:
             result = run_sweep(spec, out, client=client, progress=False)
         done = time.perf_counter()
+        own = _cpu_seconds() - own
         cpu = sum(client.run(_cpu_seconds).values()) - cpu
     return {
         "start": ready - start,
         "wall": done - ready,
         "cpu": cpu,
+        "client": own,
         "points": result.computed,
     }
 
@@ -97,8 +104,9 @@ def main() -> None:
             runs[n].append(run)
             print(
                 f"repeat {repeat}: {n} worker(s): {run['wall']:6.1f} s wall, "
-                f"{run['cpu']:6.1f} s CPU for {run['points']} points (cluster start "
-                f"{run['start']:.1f} s, load {os.getloadavg()[0]:.2f})"
+                f"{run['cpu']:6.1f} s CPU for {run['points']} points, the rest "
+                f"{run['client']:.1f} s CPU (cluster start {run['start']:.1f} s, load "
+                f"{os.getloadavg()[0]:.2f})"
             )
     base = args.workers[0]
     walls = {n: [run["wall"] for run in runs[n]] for n in args.workers}
