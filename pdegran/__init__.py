@@ -33,7 +33,7 @@ from .models.order_parameter import OrderParameterPDE
 from .solver import GranularMapSolver
 from .storage import DurableFileStorage
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 provide_ffmpeg()
 
