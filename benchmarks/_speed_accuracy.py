@@ -56,6 +56,9 @@ ONSET_STEPS = 300
 """int: step cap of an onset point (the paper's protocol, as the sweeps')"""
 ONSET_RTOL = 0.01
 """float: an onset is bisected until its bracket is narrower than this fraction"""
+ONSET_RTOL_LINEAR = 1e-3
+"""float: the same at epsilon = 0, where the linearised map predicts the onset: a
+bracket ten times narrower than the changes with dx tests that prediction"""
 ONSET_GUESS = 0.4
 """float: where the bracket of the coarsest grid starts at epsilon != 0"""
 
@@ -237,10 +240,12 @@ def onset_point(
     Each alpha runs :func:`pdegran.sweeps.run_point` (at most ONSET_STEPS steps; a
     pattern once ``classify`` says it is not flat) from the same noise. The bracket
     starts at a guess and widens by a factor until one side is flat and the other
-    patterned, then is bisected in log alpha until narrower than ONSET_RTOL. The
-    guess: at epsilon = 0 just below the linearised map's onset for this noise
-    (:func:`linear_onsets`, factor 1.02); else extrapolated from the onsets of the
-    `coarser` grids (factor 1.05), or ONSET_GUESS (factor 1.1).
+    patterned, then is bisected in log alpha until narrower than ONSET_RTOL
+    (ONSET_RTOL_LINEAR at epsilon = 0). The guess: at epsilon = 0 just below the
+    linearised map's onset for this noise (:func:`linear_onsets`, factor 1.02; both
+    sides of the bracket are simulated, so the guess only saves evaluations); else
+    extrapolated from the onsets of the `coarser` grids (factor 1.05), or
+    ONSET_GUESS (factor 1.1).
     """
     spec = onset_spec(size, disc)
     start = onset_noise(size, seed, noise)
@@ -267,7 +272,8 @@ def onset_point(
     else:
         while not patterned(high := high * factor):
             low = high
-    while high / low - 1 > ONSET_RTOL:
+    rtol = ONSET_RTOL_LINEAR if linear else ONSET_RTOL
+    while high / low - 1 > rtol:
         mid = math.sqrt(low * high)
         if patterned(mid):
             high = mid

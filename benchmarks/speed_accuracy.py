@@ -15,9 +15,10 @@ the error of the observables:
   smooth random modes (wavelengths >= 8, rms 0.01: the same start at every dx),
   means over 2 seeds with their scatter, against dx = 0.25 (area, spectral);
 - ``onset``: the onset alpha of flat -> pattern from the paper's grid noise (1e-3)
-  by the sweeps' protocol (:func:`pdegran.sweeps.run_point`, 300 steps, bisected to
-  1 %) at eps = 0, with the linear theory's alpha_c and onset for the same noise, and
-  at eps = -3 from grid noise and from smooth noise of the same rms (2 seeds).
+  by the sweeps' protocol (:func:`pdegran.sweeps.run_point`, 300 steps) at eps = 0
+  (bisected to 0.1 %), with the linear theory's alpha_c and onset for the same noise,
+  and at eps = -3 (bisected to 1 %) from grid noise and from smooth noise of the same
+  rms (2 seeds).
 
 What it leaves out, to fit about 40 minutes on two shared cores (model no more than
 a scene needs): dx = 0.25 holds only the reference (and, for the field, the lattice
@@ -449,6 +450,8 @@ def analyse_onsets(records: dict, saturated: list[dict]) -> list[dict]:
             "scatter": (max(values) - min(values)) / 2,
             "seeds": len(values),
             "resolution": max(r["high"] / r["low"] - 1 for r in recs) / 2,
+            "low": min(r["low"] for r in recs),
+            "high": max(r["high"] for r in recs),
         }
         if epsilon == 0:
             row["alpha_c"] = recs[0]["alpha_c"]

@@ -871,9 +871,10 @@ def census(first, second) -> Oscillons:
     excitations that are higher than the background at their centre count.
 
     Args:
-        first: A state (:class:`~pde.fields.ScalarField` or 2-D array with unit
-            spacing, as for ``find_oscillons``)
-        second: The state one step later
+        first (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`): A
+            state (a 2-D array has unit spacing, as for ``find_oscillons``)
+        second (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`): The
+            state one step later
 
     Returns:
         :class:`~pdegran.analysis.Oscillons`: positions, phases and radii of both
@@ -896,13 +897,7 @@ def census(first, second) -> Oscillons:
 
 def _raised_at(state, positions: np.ndarray) -> np.ndarray:
     """Whether the density at each position (its nearest cell) exceeds the median."""
-    data = np.asarray(getattr(state, "data", state), dtype=float)
-    grid = getattr(state, "grid", None)
-    if grid is None:
-        origin, spacing = np.zeros(2), np.ones(2)
-    else:
-        spacing = np.asarray(grid.discretization, dtype=float)
-        origin = np.array([b[0] for b in grid.axes_bounds]) + spacing / 2
+    data, spacing, origin = _field_data(state)
     cells = np.round((positions - origin) / spacing).astype(int) % data.shape
     return data[cells[:, 0], cells[:, 1]] > np.median(data)
 
@@ -916,6 +911,9 @@ def structure_centre(oscillons: Oscillons) -> np.ndarray:
     Returns:
         :class:`~numpy.ndarray`: (2,) the centre, in the box's coordinates
     """
+    if oscillons.count == 0:
+        msg = "A structure without oscillons has no centre"
+        raise ValueError(msg)
     angle = 2 * np.pi * oscillons.positions / oscillons.box
     mean = np.arctan2(np.sin(angle).mean(axis=0), np.cos(angle).mean(axis=0))
     return np.mod(mean, 2 * np.pi) * oscillons.box / (2 * np.pi)

@@ -69,11 +69,15 @@ def check_grid(grid) -> float:
 
 def check_dtype(dtype) -> np.dtype:
     """Return `dtype` as a NumPy dtype if the map computes in it (float32, float64)."""
-    dtype = np.dtype(dtype)
-    if dtype not in DENSITY_DTYPES:
+    try:
+        resolved = np.dtype(dtype)
+    except TypeError:  # not the name of a type
+        resolved = None
+    # not `None in DENSITY_DTYPES`: NumPy compares None equal to float64
+    if resolved is None or resolved not in DENSITY_DTYPES:
         msg = f"The density must be float64 or float32, not {dtype}"
         raise ValueError(msg)
-    return dtype
+    return resolved
 
 
 def check_density(data: np.ndarray) -> np.ndarray:

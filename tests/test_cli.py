@@ -127,6 +127,7 @@ def test_run_of_the_coupled_map(tmp_path):
         (["run", "ccm-stripes", "--set", "r=-1"], "r must be > 0"),
         (["run", "squares", "--set", "disc=disk"], "disc must be one of"),
         (["run", "squares", "--set", "dtype=float16"], "float64 or float32"),
+        (["run", "squares", "--set", "dtype=garbage"], "float64 or float32"),
         (["run", "squares", "--set", "diffusion_method=fft"], "must be one of"),
         (["run", "squares", "--set", "diffusion_method=euler"], "at least 15"),
         (["run", "squares", "--set", "diffusion_steps=0"], "must be >= 1"),

@@ -82,7 +82,7 @@ class FinalStateOf:
         if isinstance(source, str):
             source = get_scene(source)
         steps = source.steps if self.steps is None else self.steps
-        return source.solve(source.initial.make(grid, seed), steps)
+        return source.solve(source.prepare(source.initial.make(grid, seed)), steps)
 
 
 @dataclass(frozen=True)
@@ -199,9 +199,13 @@ class SceneBase(ABC):
         """
         return MassTracker(interrupts=interrupts)
 
+    def prepare(self, state):
+        """`state` as the scene's model runs it (e.g. in the scene's precision)."""
+        return state
+
     def initial_state(self):
         """The initial state on the scene's grid (from :attr:`initial`)."""
-        return self.initial.make(self.make_grid(), self.seed)
+        return self.prepare(self.initial.make(self.make_grid(), self.seed))
 
     def solve(self, state, steps: int | None = None, tracker=None, **kwargs):
         """Run the scene's model from `state` for `steps` (the scene's by default).

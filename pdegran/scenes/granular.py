@@ -7,9 +7,7 @@ from typing import Any, ClassVar
 
 from pde import ScalarField
 
-from ..models.granular import Condition, GranularPDE
-from ..models.granular.diffusion.base import method_class
-from ..models.granular.disc import check_disc_kind
+from ..models.granular import Condition, GranularPDE, check_disc_kind, method_class
 from ..validation import check_dtype
 from .base import FinalStateOf, PatchOf, SceneBase, register_scene
 from .seeds import Excitations
@@ -88,9 +86,8 @@ class GranularScene(SceneBase):
             diffusion_steps=self.diffusion_steps,
         )
 
-    def initial_state(self):
-        """The initial state on the scene's grid, in the scene's precision."""
-        state = super().initial_state()
+    def prepare(self, state: ScalarField) -> ScalarField:
+        """`state` in the scene's precision."""
         if state.dtype == self.dtype:
             return state
         # not state.copy(dtype=...): that also casts py-pde's unset ghost cells

@@ -36,6 +36,15 @@ def _offsets(grid: pde.CartesianGrid, offsets: np.ndarray) -> np.ndarray:
     return np.sqrt((delta**2).sum(axis=-1))
 
 
+def _check_layer(mean: float, noise: float) -> None:
+    """Check the layer's mean density (> 0) and noise (>= 0, below the mean)."""
+    check_finite_number(mean, "mean", minimum=0, strict=True)
+    check_finite_number(noise, "noise", minimum=0)
+    if noise > mean:
+        msg = f"The noise {noise} must not exceed the mean density {mean}"
+        raise ValueError(msg)
+
+
 def _layer(grid: pde.CartesianGrid, mean: float, noise: float, seed: int) -> np.ndarray:
     """The paper's noisy flat layer under a seed."""
     return initial_state(grid, mean=mean, noise=noise, seed=seed).data
@@ -67,6 +76,7 @@ class Excitations:
     def __post_init__(self) -> None:
         check_finite_number(self.amplitude, "amplitude", minimum=0, strict=True)
         check_finite_number(self.width, "width", minimum=0, strict=True)
+        _check_layer(self.mean, self.noise)
         offsets = tuple(
             (float(x), float(y))
             for x, y in np.asarray(self.offsets, float).reshape(-1, 2)
@@ -143,6 +153,7 @@ class RingedBump:
         check_finite_number(self.amplitude, "amplitude", minimum=0, strict=True)
         check_finite_number(self.width, "width", minimum=0, strict=True)
         check_finite_number(self.ring_radius, "ring_radius", minimum=0, strict=True)
+        _check_layer(self.mean, self.noise)
 
     def make(self, grid: pde.CartesianGrid, seed: int) -> pde.ScalarField:
         """The density on `grid` for this seed of the layer's noise."""

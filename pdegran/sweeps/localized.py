@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pde
 
-from ..scenes import PatchOf
+from ..scenes import PatchOf, get_scene
 from ..scenes.seeds import Excitations, RingedBump
 from ..trackers.localized import BURST, LocalizedStructureTracker
 from ..validation import check_finite_number
@@ -70,6 +70,8 @@ def make_seed(seed: dict[str, Any]):
     if kind not in builders:
         msg = f"Unknown seed kind {kind!r}; known: {', '.join(SEED_KINDS)}"
         raise ValueError(msg)
+    if kind == "patch" and isinstance(params.get("source"), str):
+        get_scene(params["source"])  # an unknown scene fails here, not on a worker
     try:
         return builders[kind](**params)
     except TypeError as err:  # missing or unknown keys
@@ -126,6 +128,12 @@ class Trial:
                 msg = f"{name} must be an integer >= {lowest}, not {value!r}"
                 raise ValueError(msg)
             object.__setattr__(self, name, int(value))
+        if self.steps < self.check_every:
+            msg = (
+                f"steps ({self.steps}) must be at least check_every "
+                f"({self.check_every}): the outcome needs one census"
+            )
+            raise ValueError(msg)
         object.__setattr__(self, "seed", dict(self.seed))
         object.__setattr__(self, "conditions", check_templates(self.conditions))
         make_seed(self.seed)  # a bad seed fails here, not on a worker

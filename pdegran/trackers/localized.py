@@ -113,7 +113,8 @@ class LocalizedStructureTracker(TrackedSeries, TrackerBase):
     ):
         """
         Args:
-            interrupts: When to take a census, as for py-pde's trackers
+            interrupts (:class:`~pde.trackers.interrupts.InterruptsBase` or float):
+                When to take a census, as for py-pde's trackers
             stop (bool): Whether to stop the run once the structure decayed or
                 invaded the domain
             filename (str or :class:`~pathlib.Path`, optional): ``.json`` or ``.npz``

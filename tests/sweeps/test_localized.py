@@ -49,6 +49,15 @@ def test_trial_round_trip_key_and_bad_input():
             seed={"kind": "bump", "amplitude": 1, "width": 1},
             conditions=({"beta": 1},),
         )
+    bump = {"kind": "bump", "amplitude": 1, "width": 1}
+    with pytest.raises(ValueError, match="must be at least check_every"):
+        Trial(epsilon=0, alpha=1, seed=bump, steps=50, check_every=100)
+    with pytest.raises(ValueError, match="Unknown scene 'nosuch'"):
+        Trial(
+            epsilon=0, alpha=1, seed={"kind": "patch", "source": "nosuch", "width": 4}
+        )
+    with pytest.raises(ValueError, match="mean must be > 0"):
+        Trial(epsilon=0, alpha=1, seed=bump | {"mean": -1})
     with pytest.raises(ValueError, match="steps must be an integer >= 1"):
         Trial(
             epsilon=0,

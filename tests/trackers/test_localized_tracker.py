@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pde
 import pytest
+from pde.trackers.base import FinishedSimulation
 
 from pdegran.analysis import census, structure_centre
 from pdegran.trackers import LocalizedStructureTracker
@@ -68,6 +69,10 @@ def test_centre_of_a_structure_across_the_periodic_edge():
     found = census(field(blob(3, 24, 10)), field(blob(-5, 24, 10)))
     np.testing.assert_allclose(found.positions, [[3, 24], [43, 24]], atol=0.1)
     np.testing.assert_allclose(structure_centre(found), [47, 24], atol=0.1)
+    with pytest.raises(ValueError, match="without oscillons"):
+        structure_centre(
+            census(field(np.zeros(GRID.shape)), field(np.zeros(GRID.shape)))
+        )
 
 
 def tracked(bursts: list[list[np.ndarray]]) -> LocalizedStructureTracker:
@@ -121,3 +126,19 @@ def test_tracker_is_registered_by_name():
 
     tracker = TrackerBase.from_data("localized_structure")
     assert isinstance(tracker, LocalizedStructureTracker)
+
+
+def test_tracker_stops_once_the_structure_invades_the_domain():
+    """With `stop`, two censuses in a row over half the domain end the run, one
+    does not (a broad transient)."""
+    stripes = 5 * np.cos(2 * np.pi * GRID.cell_coords[..., 0] / 12)
+    tracker = LocalizedStructureTracker(100)
+    tracker.initialize(field(np.zeros(GRID.shape)))
+    cycle_of = [stripes, -stripes, stripes, -stripes]
+    for j, data in enumerate(cycle_of):
+        tracker.handle(field(data), 100 + j)
+    for j, data in enumerate(cycle_of[:-1]):
+        tracker.handle(field(data), 200 + j)
+    with pytest.raises(FinishedSimulation, match="invaded"):
+        tracker.handle(field(cycle_of[-1]), 203)
+    assert tracker.outcome().kind == "invaded"

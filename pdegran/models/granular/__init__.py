@@ -19,7 +19,8 @@ module                    what it holds
 from __future__ import annotations
 
 from .condition import Condition
-from .diffusion import DiffusionStage, diffuse
+from .diffusion import DiffusionStage, diffuse, method_class
+from .disc import check_disc_kind
 from .functions import paper_mobility, paper_slope
 from .model import GranularPDE
 from .stability import FlatOnset, flat_growth_factors, flat_onset, linear_evolution
@@ -32,10 +33,12 @@ __all__ = [
     "GranularPDE",
     "TransferStage",
     "case2_fraction",
+    "check_disc_kind",
     "diffuse",
     "flat_growth_factors",
     "flat_onset",
     "linear_evolution",
+    "method_class",
     "paper_mobility",
     "paper_slope",
     "transfer",

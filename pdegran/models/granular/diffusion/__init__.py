@@ -29,7 +29,12 @@ module            what it holds
 
 from __future__ import annotations
 
-from .base import DiffusionMethod, check_method_options, registered_methods
+from .base import (
+    DiffusionMethod,
+    check_method_options,
+    method_class,
+    registered_methods,
+)
 from .explicit import EulerDiffusion, RungeKuttaDiffusion
 from .fixed_point import CrankNicolsonDiffusion, ImplicitDiffusion
 from .scipy_ivp import ScipyDiffusion
@@ -50,6 +55,7 @@ __all__ = [
     "check_method_options",
     "diffuse",
     "laplacian_symbol",
+    "method_class",
     "registered_methods",
     "smallest_diffusion_steps",
 ]
