@@ -77,6 +77,9 @@ hexagons' and localized hexagons' conditions)."""
 
 DEFAULT_EPSILONS = (-3, -1, 0, 1, 3)
 
+PATCH_SETTINGS = {"disc": "lattice", "dtype": "float64"}
+"""dict: how the patches' source scenes compute (the paper's lattice, float64), fixed
+here so that the search does not follow later changes of the scenes' own choices"""
 SEEDS: dict[str, dict[str, Any]] = {
     "bump-10-2": {"kind": "bump", "amplitude": 10.0, "width": 2.0},
     "bump-10-3.5": {"kind": "bump", "amplitude": 10.0, "width": 3.5},
@@ -85,26 +88,40 @@ SEEDS: dict[str, dict[str, Any]] = {
     "ring-15-9": {"kind": "ring", "amplitude": 15.0, "width": 2.5, "ring_radius": 9.0},
     "squares-cell-4": {
         "kind": "patch",
+        "settings": PATCH_SETTINGS,
         "source": "squares",
         "width": 4.0,
         "center": "cell",
     },
     "squares-cell-6": {
         "kind": "patch",
+        "settings": PATCH_SETTINGS,
         "source": "squares",
         "width": 6.0,
         "center": "cell",
     },
-    "stripes-peak-4": {"kind": "patch", "source": "stripes", "width": 4.0},
-    "stripes-peak-6": {"kind": "patch", "source": "stripes", "width": 6.0},
+    "stripes-peak-4": {
+        "kind": "patch",
+        "settings": PATCH_SETTINGS,
+        "source": "stripes",
+        "width": 4.0,
+    },
+    "stripes-peak-6": {
+        "kind": "patch",
+        "settings": PATCH_SETTINGS,
+        "source": "stripes",
+        "width": 6.0,
+    },
     "hexagons-cell-6": {
         "kind": "patch",
+        "settings": PATCH_SETTINGS,
         "source": "hexagons",
         "width": 6.0,
         "center": "cell",
     },
     "hexagons-cell-8": {
         "kind": "patch",
+        "settings": PATCH_SETTINGS,
         "source": "hexagons",
         "width": 8.0,
         "center": "cell",
@@ -186,7 +203,9 @@ def drive(
     from distributed import as_completed
 
     finished = as_completed()
-    where: dict[Any, tuple[Chain, dict[str, Any]]] = {}
+    # the chains waiting for each trial: two chains may ask for the same one, and
+    # Dask gives both the same future
+    waiting: dict[str, list[tuple[Chain, dict[str, Any]]]] = {}
     computed = 0
 
     def advance(chain: Chain, labels: dict[str, Any], record=None) -> None:
@@ -197,22 +216,25 @@ def drive(
                 trial = chain.send(known)
         except StopIteration:
             return
-        future = client.submit(run_trial, trial.to_dict(), key=f"trial-{trial.key}")
-        where[future] = (chain, labels)
-        finished.add(future)
+        key = f"trial-{trial.key}"
+        if key not in waiting:
+            finished.add(client.submit(run_trial, trial.to_dict(), key=key))
+        waiting.setdefault(key, []).append((chain, labels))
 
     for chain, labels in chains:
         advance(chain, labels)
     for future in finished:
-        chain, labels = where.pop(future)
         result = future.result()
-        record = labels | result["record"]
-        localized = record["outcome"] in ("localized", "drifted", "unsettled")
-        store.write(record, result["states"] if localized else None)
-        computed += 1
-        if computed % 50 == 0:
-            _logger.info("%d trials simulated", computed)
-        advance(chain, labels, record)
+        chains_of_trial = waiting.pop(future.key)
+        for i, (chain, labels) in enumerate(chains_of_trial):
+            record = labels | result["record"]
+            if i == 0:  # written (and counted) once, with the first chain's labels
+                localized = record["outcome"] in ("localized", "drifted", "unsettled")
+                store.write(record, result["states"] if localized else None)
+                computed += 1
+                if computed % 50 == 0:
+                    _logger.info("%d trials simulated", computed)
+            advance(chain, labels, record)
     return computed
 
 
@@ -719,10 +741,12 @@ def main(argv=None) -> dict[str, Any]:
     open_directory(args)
     start = time.perf_counter()
     cluster = None if args.scheduler else local_cluster(args.workers)
-    with Client(args.scheduler or cluster) as client:
-        summary = search(args, client)
-    if cluster is not None:
-        cluster.close()
+    try:
+        with Client(args.scheduler or cluster) as client:
+            summary = search(args, client)
+    finally:
+        if cluster is not None:
+            cluster.close()
     summary["wall_time_s"]["total"] = time.perf_counter() - start
     text = json.dumps(summary, indent=1, default=list)
     write_atomic(args.out / "search.json", text.encode())

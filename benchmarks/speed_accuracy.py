@@ -51,7 +51,6 @@ import io
 import json
 import logging
 import math
-import os
 import statistics
 import sys
 import time
@@ -67,6 +66,7 @@ sys.path.insert(0, str(HERE))
 import _speed_accuracy as sa  # noqa: E402
 
 from pdegran.models.granular.diffusion import smallest_diffusion_steps  # noqa: E402
+from pdegran.sweeps.store import write_atomic  # noqa: E402
 
 _logger = logging.getLogger("speed_accuracy")
 
@@ -239,13 +239,6 @@ def _factor(choice: sa.Choice, size: int) -> float:
 
 
 # --- running -----------------------------------------------------------------------
-def write_atomic(path: Path, data: bytes) -> None:
-    """Write through a temporary file and a rename: only whole files exist."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_bytes(data)
-    os.replace(tmp, path)
-
-
 def save(out: Path, point: Point, result: dict[str, Any]) -> None:
     """A point's data (first) and record."""
     if point.data and result.get("data") is not None:

@@ -21,6 +21,7 @@ import os
 import shutil
 import sys
 import tempfile
+import uuid
 from importlib import resources
 from pathlib import Path
 
@@ -65,9 +66,10 @@ def _link_folder(binary: str) -> Path | None:
     """A folder holding ``ffmpeg`` as a link to ``binary``, made once and kept.
 
     The folder lies in the user's cache (``$XDG_CACHE_HOME`` or ``~/.cache``), named
-    after the binary, so that processes share it and a killed process leaves nothing
-    behind; the link is made under a unique name and renamed into place, which is
-    atomic when workers start at once. Where the cache cannot be written, a private
+    after the binary, so that processes share it and a killed process leaves no
+    folder behind; the link is made under a unique name and renamed into place, which
+    is atomic when workers start at once (only a process killed between the two
+    leaves its uniquely named link). Where the cache cannot be written, a private
     temporary folder is used and removed when the process ends.
     """
     digest = hashlib.sha1(binary.encode(), usedforsecurity=False).hexdigest()[:12]
@@ -77,8 +79,8 @@ def _link_folder(binary: str) -> Path | None:
     try:
         if not (link.is_symlink() and os.readlink(link) == binary):
             folder.mkdir(parents=True, exist_ok=True)
-            partial = folder / f".{EXECUTABLE}.{os.getpid()}"
-            partial.unlink(missing_ok=True)
+            # unique on every host sharing the folder (a home directory on a cluster)
+            partial = folder / f".{EXECUTABLE}.{uuid.uuid4().hex}"
             partial.symlink_to(binary)
             os.replace(partial, link)
         return folder

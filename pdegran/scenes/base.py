@@ -94,8 +94,8 @@ class PatchOf:
     (``center="peak"``) or its lowest (``center="cell"``), on the pattern's mean.
     """
 
-    source: str
-    """str: name of the scene whose pattern is cut"""
+    source: str | SceneBase
+    """str or :class:`SceneBase`: the scene whose pattern is cut, or its name"""
     width: float
     """float: standard deviation of the Gaussian window, in length units"""
     steps: int | None = None

@@ -44,8 +44,10 @@ def make_seed(seed: dict[str, Any]):
     ``ring``     ``amplitude``, ``width``, ``ring_radius``: a bump in a trough of
                  the same mass (:class:`~pdegran.scenes.seeds.RingedBump`)
     ``patch``    ``source`` (a scene), ``width``, optionally ``center`` ("peak"
-                 or "cell") and ``steps``: a patch cut from the source's pattern
-                 (:class:`~pdegran.scenes.PatchOf`)
+                 or "cell"), ``steps`` and ``settings`` (overrides of the source
+                 scene, e.g. ``{"disc": "lattice"}``, so that a record does not
+                 depend on later changes of the scene's defaults): a patch cut
+                 from the source's pattern (:class:`~pdegran.scenes.PatchOf`)
     ``dipole``   ``amplitude``, ``width``, ``distance``: a bump and a crater
     ``tetramer`` ``amplitude``, ``width``, ``distance``, optionally
                  ``centre_phase``: one excitation and three of the other phase
@@ -71,7 +73,9 @@ def make_seed(seed: dict[str, Any]):
         msg = f"Unknown seed kind {kind!r}; known: {', '.join(SEED_KINDS)}"
         raise ValueError(msg)
     if kind == "patch" and isinstance(params.get("source"), str):
-        get_scene(params["source"])  # an unknown scene fails here, not on a worker
+        # an unknown scene or setting fails here, not on a worker
+        source = get_scene(params["source"])
+        params["source"] = source.with_overrides(**params.pop("settings", {}))
     try:
         return builders[kind](**params)
     except TypeError as err:  # missing or unknown keys

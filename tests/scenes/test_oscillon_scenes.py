@@ -71,3 +71,24 @@ def test_growth_past_the_upper_limit():
     assert (found.count, classify(early).coverage < 0.5) == (1, True)
     result = classify(eq.solve(early, t_range=(10, scene.steps), tracker=None))
     assert (result.kind, result.coverage) == ("stripes", 1.0)
+
+
+# alpha just outside each structure's window (README: oscillon 1.08-1.12 on 48^2,
+# dipole 1.0025-1.0125, tetramer 0.59-0.61): below it the seed decays, above it
+# the structure grows into more oscillons
+OUTSIDE = {"oscillon": (1.07, 1.13), "dipole": (1.0, 1.03), "tetramer": (0.58, 0.62)}
+
+
+@pytest.mark.parametrize("name", sorted(OUTSIDE))
+def test_structure_lives_in_a_window_of_alpha(name):
+    """Below the window the seed decays; above it the structure does not stay."""
+    scene = get_scene(name)
+    outcomes = []
+    for alpha in OUTSIDE[name]:
+        state, eq = scene.with_overrides(alpha=alpha).create(seed=0)
+        tracker = LocalizedStructureTracker(pde.ConstantInterrupts(100, t_start=100))
+        eq.solve(state, t_range=scene.steps + BURST - 1, tracker=[tracker])
+        outcomes.append(tracker.outcome())
+    below, above = outcomes
+    assert below.kind == "decayed"
+    assert above.kind == "invaded" or above.count > scene.structure.count, above

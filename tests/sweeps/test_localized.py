@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from pdegran.scenes import get_scene
 from pdegran.sweeps.localized import Trial, make_seed, run_trial
 
 
@@ -70,7 +71,13 @@ def test_trial_round_trip_key_and_bad_input():
 def test_patch_seed_is_cut_from_its_source_scene():
     """A patch seed runs the source scene with the noise seed, then cuts it."""
     seed = make_seed({"kind": "patch", "source": "squares", "width": 4.0, "steps": 20})
-    assert seed.source == "squares"
+    assert seed.source == get_scene("squares")
+    pinned = {"kind": "patch", "source": "stripes", "width": 4.0}
+    pinned["settings"] = {"disc": "lattice", "dtype": "float64"}
+    assert make_seed(pinned).source.disc == "lattice"
+    assert get_scene("stripes").disc == "area"  # the scene's own choice
+    with pytest.raises(ValueError, match="disc must be one of"):
+        make_seed(pinned | {"settings": {"disc": "disk"}})
     trial = Trial(
         epsilon=-3,
         alpha=0.4,
