@@ -180,6 +180,9 @@ def test_continue_from_file_storage(state, tmp_path):
     np.testing.assert_array_equal(rest.data, full.data)
 
 
+@pytest.mark.skipif(
+    nb.config.NUMBA_NUM_THREADS < 2, reason="needs numba to allow two threads"
+)
 def test_same_seed_same_result_whatever_the_threads(state):
     """Runs are deterministic, bit for bit, with 1 or all numba threads."""
     eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=4)

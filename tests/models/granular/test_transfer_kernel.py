@@ -143,6 +143,9 @@ def test_single_peak_matches_paper_rule_by_hand():
     assert out[7, 8] == pytest.approx(1 / 8)
 
 
+@pytest.mark.skipif(
+    nb.config.NUMBA_NUM_THREADS < 2, reason="needs numba to allow two threads"
+)
 def test_result_does_not_depend_on_thread_count(rng):
     """Rows run in parallel, but every site sums in the same order."""
     density = random_field(rng, (64, 64), "rough")
