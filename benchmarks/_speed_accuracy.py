@@ -24,7 +24,7 @@ import pde
 
 import pdegran
 from pdegran.analysis import classify, dominant_wavelength
-from pdegran.models.granular.disc import make_disc
+from pdegran.models.granular import flat_growth_factors, flat_onset
 from pdegran.models.granular.stability import disc_transform
 from pdegran.sweeps import SweepSpec, run_point
 
@@ -295,29 +295,6 @@ def onset_point(
 
 
 # --- linear theory at epsilon = 0 -------------------------------------------------
-def disc_average(shape: tuple[int, int], dx: float, disc: str) -> np.ndarray:
-    """h(k), the disc average's transform, on the real-FFT layout, for either disc.
-
-    For the lattice it is :func:`~pdegran.models.granular.stability.disc_transform`;
-    the area disc averages with its weights, h(k) = sum_q a_q cos(k q) / sum_q a_q
-    (the same derivation, with S(N) = dx^2 sum_q a_q).
-    """
-    if disc == "lattice":
-        return disc_transform(shape, dx, RADIUS)
-    k0, k1 = _wavevectors(shape, dx)
-    area = make_disc(RADIUS, dx, "area")
-    h = np.zeros(k0.shape)
-    for i, j, w in zip(area.di, area.dj, area.weights, strict=True):
-        h += w * np.cos(k0 * i * dx + k1 * j * dx)
-    return h / area.weights.sum()
-
-
-def _wavevectors(shape: tuple[int, int], dx: float) -> tuple[np.ndarray, np.ndarray]:
-    k0 = 2 * np.pi * np.fft.fftfreq(shape[0], dx)
-    k1 = 2 * np.pi * np.fft.rfftfreq(shape[1], dx)
-    return np.meshgrid(k0, k1, indexing="ij")
-
-
 def linear_onsets(start: np.ndarray, disc: str) -> dict[str, float]:
     """Two onsets of the map linearised at epsilon = 0 (exact at first order):
     alpha_c, above which a mode grows, and the alpha at which this noise reaches the
@@ -327,11 +304,10 @@ def linear_onsets(start: np.ndarray, disc: str) -> dict[str, float]:
     (:mod:`pdegran.models.granular.stability`).
     """
     shape, dx = start.shape, LENGTH / start.shape[0]
-    k0, k1 = _wavevectors(shape, dx)
-    decay = np.exp(-DIFFUSION * (k0**2 + k1**2))
-    h = disc_average(shape, dx, disc)
-    usable = 1 - h > 1e-12  # lambda < -1 first where (1 + 1/decay) / (1 - h) is least
-    alpha_c = float(np.min((1 + 1 / decay[usable]) / (1 - h[usable])))
+    disc_params = {"radius": RADIUS, "diffusion": DIFFUSION, "disc": disc}
+    alpha_c = flat_onset(shape, dx, **disc_params).alpha
+    decay = flat_growth_factors(shape, dx, alpha=0.0, **disc_params)  # the 2nd stage
+    h = disc_transform(shape, dx, RADIUS, disc=disc)
     spectrum = np.abs(np.fft.rfft2(start - start.mean())) ** 2
     spectrum[:, 1 : (shape[1] + 1) // 2] *= 2  # the modes the real FFT leaves out
 

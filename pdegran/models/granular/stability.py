@@ -19,7 +19,10 @@ wave vector :math:`\\vec k` is multiplied per step by
     \\qquad h(\\vec k) = \\frac{1}{K} \\sum_{\\vec q} \\cos(\\vec k \\cdot \\vec q),
 
 with :math:`\\vec q` the K lattice offsets of the disc (in the continuum
-:math:`h = 2 J_1(kR) / (kR)`). Since :math:`h \\le 1`, :math:`\\lambda < 1`: the flat
+:math:`h = 2 J_1(kR) / (kR)`). The area disc (``disc="area"``) weighs each offset by
+the covered fraction :math:`a_q` of its cell, :math:`h(\\vec k) = \\sum_q a_q
+\\cos(\\vec k \\cdot \\vec q) / \\sum_q a_q` (the same derivation, with
+:math:`S(N) = dx^2 \\sum_q a_q`). Since :math:`h \\le 1`, :math:`\\lambda < 1`: the flat
 state loses stability only through :math:`\\lambda < -1`, a period-2 (f/2) instability,
 first at :math:`\\alpha_c = \\min_{\\vec k} (1 + e^{D t_d k^2}) / (1 - h(\\vec k))` over
 the wave vectors of the grid. For :math:`\\varepsilon \\ne 0` the mobility depends on
@@ -33,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import fft
 
-from .disc import disc_offsets
+from .disc import make_disc
 
 
 @dataclass(frozen=True)
@@ -65,27 +68,36 @@ def _wavevectors(shape: tuple[int, int], dx: float) -> tuple[np.ndarray, np.ndar
     return np.meshgrid(k0, k1, indexing="ij")
 
 
-def disc_transform(shape: tuple[int, int], dx: float, radius: float) -> np.ndarray:
-    """The transform h(k) of the lattice disc average on the grid's wave vectors.
+def disc_transform(
+    shape: tuple[int, int], dx: float, radius: float, *, disc: str = "lattice"
+) -> np.ndarray:
+    """The transform h(k) of the disc average on the grid's wave vectors.
 
     Args:
         shape (tuple): Number of grid points (n0, n1)
         dx (float): Grid spacing
         radius (float): Radius R of the interaction region
+        disc (str): Discretization of the disc, "lattice" or "area"
 
     Returns:
         :class:`~numpy.ndarray`: h on the real-FFT layout, shape (n0, n1 // 2 + 1)
     """
     k0, k1 = _wavevectors(shape, dx)
     h = np.zeros_like(k0)
-    di, dj = disc_offsets(radius, dx)
-    for i, j in zip(di, dj, strict=True):
-        h += np.cos(k0 * i * dx + k1 * j * dx)
-    return h / len(di)
+    offsets = make_disc(radius, dx, disc)
+    for i, j, weight in zip(offsets.di, offsets.dj, offsets.weights, strict=True):
+        h += weight * np.cos(k0 * i * dx + k1 * j * dx)
+    return h / offsets.weights.sum()
 
 
 def flat_growth_factors(
-    shape: tuple[int, int], dx: float, *, alpha: float, radius: float, diffusion: float
+    shape: tuple[int, int],
+    dx: float,
+    *,
+    alpha: float,
+    radius: float,
+    diffusion: float,
+    disc: str = "lattice",
 ) -> np.ndarray:
     """The factor lambda(k) by which one step multiplies each mode of a flat layer.
 
@@ -97,12 +109,13 @@ def flat_growth_factors(
         alpha (float): Transfer strength
         radius (float): Radius R of the interaction region
         diffusion (float): D t_d
+        disc (str): Discretization of the disc, "lattice" or "area"
 
     Returns:
         :class:`~numpy.ndarray`: lambda on the real-FFT layout
     """
     k0, k1 = _wavevectors(shape, dx)
-    h = disc_transform(shape, dx, radius)
+    h = disc_transform(shape, dx, radius, disc=disc)
     return (1 + alpha * (h - 1)) * np.exp(-diffusion * (k0**2 + k1**2))
 
 
@@ -114,6 +127,7 @@ def linear_evolution(
     radius: float,
     diffusion: float,
     dx: float = 1.0,
+    disc: str = "lattice",
 ) -> np.ndarray:
     """A nearly flat density after `steps` steps of the map linearised at epsilon = 0.
 
@@ -127,20 +141,26 @@ def linear_evolution(
         radius (float): Radius R of the interaction region
         diffusion (float): D t_d
         dx (float): Grid spacing
+        disc (str): Discretization of the disc, "lattice" or "area"
 
     Returns:
         :class:`~numpy.ndarray`: the linearly evolved density
     """
     density = np.asarray(density, dtype=float)
     lam = flat_growth_factors(
-        density.shape, dx, alpha=alpha, radius=radius, diffusion=diffusion
+        density.shape, dx, alpha=alpha, radius=radius, diffusion=diffusion, disc=disc
     )
     spectrum = fft.rfft2(density) * lam**steps
     return fft.irfft2(spectrum, s=density.shape)
 
 
 def flat_onset(
-    shape: tuple[int, int], dx: float, *, radius: float, diffusion: float
+    shape: tuple[int, int],
+    dx: float,
+    *,
+    radius: float,
+    diffusion: float,
+    disc: str = "lattice",
 ) -> FlatOnset:
     """The alpha above which the flat state at epsilon = 0 is unstable on this grid.
 
@@ -149,12 +169,13 @@ def flat_onset(
         dx (float): Grid spacing
         radius (float): Radius R of the interaction region
         diffusion (float): D t_d
+        disc (str): Discretization of the disc, "lattice" or "area"
 
     Returns:
         :class:`FlatOnset`: alpha_c, a critical wave vector and its h(k)
     """
     k0, k1 = _wavevectors(shape, dx)
-    h = disc_transform(shape, dx, radius)
+    h = disc_transform(shape, dx, radius, disc=disc)
     # lambda < -1  <=>  alpha (1 - h) > 1 + exp(D t_d k^2); h = 1 only for k = 0
     damping = 1 - h
     usable = damping > 1e-12

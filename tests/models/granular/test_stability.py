@@ -62,13 +62,14 @@ def test_onset_of_the_paper_grid_and_its_mode():
     assert h[0, 0] == pytest.approx(1)
 
 
-def test_disc_transform_approaches_the_continuum_on_fine_grids():
-    """The lattice disc average tends to 2 J1(kR) / (kR) as dx -> 0."""
+@pytest.mark.parametrize("disc", ["lattice", "area"])
+def test_disc_transform_approaches_the_continuum_on_fine_grids(disc):
+    """Either disc's average tends to 2 J1(kR) / (kR) as dx -> 0."""
     k = 2 * np.pi * 3 / 32  # a mode of the box L = 32 on every grid below
     continuum = 2 * j1(k * 6) / (k * 6)
     errors = []
     for n in (32, 128):
-        h = disc_transform((n, n), 32 / n, 6.0)
+        h = disc_transform((n, n), 32 / n, 6.0, disc=disc)
         errors.append(abs(h[0, 3] - continuum))
     assert errors[1] < errors[0] / 2
     assert errors[1] < 0.01
