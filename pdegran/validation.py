@@ -45,6 +45,27 @@ def check_finite_number(
     return number
 
 
+def check_integer(value: int, name: str, *, minimum: int) -> int:
+    """Return `value` as an int after checking that it is a whole number >= minimum.
+
+    Args:
+        value (int): The number to check (a float with an integral value passes)
+        name (str): Its name, for the error message
+        minimum (int): Lower bound
+
+    Returns:
+        int: the value
+    """
+    try:
+        whole = not isinstance(value, bool) and int(value) == value
+    except (TypeError, ValueError, OverflowError):
+        whole = False
+    if not whole or value < minimum:
+        msg = f"{name} must be an integer >= {minimum}, not {value!r}"
+        raise ValueError(msg)
+    return int(value)
+
+
 def check_grid(grid) -> float:
     """Check that a model can run on `grid` and return its spacing.
 

@@ -23,7 +23,7 @@ import pde
 from ..scenes import PatchOf, get_scene
 from ..scenes.seeds import Excitations, RingedBump
 from ..trackers.localized import BURST, LocalizedStructureTracker
-from ..validation import check_finite_number
+from ..validation import check_finite_number, check_integer
 from .spec import check_templates, templated_model
 
 if TYPE_CHECKING:
@@ -127,11 +127,8 @@ class Trial:
             ("size", 8),
             ("check_every", 1),
         ):
-            value = getattr(self, name)
-            if isinstance(value, bool) or int(value) != value or value < lowest:
-                msg = f"{name} must be an integer >= {lowest}, not {value!r}"
-                raise ValueError(msg)
-            object.__setattr__(self, name, int(value))
+            value = check_integer(getattr(self, name), name, minimum=lowest)
+            object.__setattr__(self, name, value)
         if self.steps < self.check_every:
             msg = (
                 f"steps ({self.steps}) must be at least check_every "

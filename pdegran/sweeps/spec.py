@@ -13,7 +13,7 @@ import pde
 
 from ..initial import initial_state
 from ..models.granular import Condition, GranularPDE
-from ..validation import check_finite_number
+from ..validation import check_finite_number, check_integer
 
 DECIMALS = 10
 """int: alpha and epsilon values are rounded to this many decimals, so that the values
@@ -188,12 +188,9 @@ class SweepSpec:
         object.__setattr__(self, "epsilons", epsilons)
         object.__setattr__(self, "alphas", alphas)
         for name in ("steps", "size", "check_every", "seed"):
-            value = getattr(self, name)
             lowest = 0 if name == "seed" else 1
-            if isinstance(value, bool) or int(value) != value or value < lowest:
-                msg = f"{name} must be an integer >= {lowest}, not {value!r}"
-                raise ValueError(msg)
-            object.__setattr__(self, name, int(value))
+            value = check_integer(getattr(self, name), name, minimum=lowest)
+            object.__setattr__(self, name, value)
         for name, minimum, strict in [
             ("spacing", 0, True),
             ("mean", 0, True),
