@@ -55,13 +55,26 @@ def initial_state(
     return ScalarField(grid, data, label="density", dtype=check_dtype(dtype))
 
 
-def _distance(grid, center) -> np.ndarray:
-    """Minimum-image distance of every cell centre from `center`."""
+def periodic_distance(grid, center=None) -> np.ndarray:
+    """Minimum-image distance of every cell centre from `center`, or from each of
+    several centres.
+
+    Args:
+        grid (:class:`~pde.grids.CartesianGrid`): Periodic grid
+        center (array-like, optional): One point (2,), or several (..., 2); the
+            grid's centre by default
+
+    Returns:
+        :class:`~numpy.ndarray`: the distances, of shape ``grid.shape`` followed by
+        the shape of the centres without their last axis
+    """
     lower = np.array([bounds[0] for bounds in grid.axes_bounds])
     lengths = np.array([bounds[1] - bounds[0] for bounds in grid.axes_bounds])
     if center is None:
         center = lower + lengths / 2
-    delta = grid.cell_coords - np.asarray(center, dtype=float)
+    center = np.asarray(center, dtype=float)
+    coords = grid.cell_coords.reshape(grid.shape + (1,) * (center.ndim - 1) + (2,))
+    delta = coords - center
     delta -= lengths * np.round(delta / lengths)
     return np.sqrt((delta**2).sum(axis=-1))
 
@@ -90,7 +103,7 @@ def gaussian_bump(
     width = check_finite_number(width, "width", minimum=0, strict=True)
     mean = check_finite_number(mean, "mean", minimum=0)
     amplitude = check_finite_number(amplitude, "amplitude", minimum=-mean)
-    bump = np.exp(-(_distance(grid, center) ** 2) / (2 * width**2))
+    bump = np.exp(-(periodic_distance(grid, center) ** 2) / (2 * width**2))
     return ScalarField(grid, mean + amplitude * bump, label="density")
 
 
@@ -131,5 +144,5 @@ def cut_patch(
         shift = np.round((middle - np.asarray(center)) / grid.discretization)
         data = np.roll(data, shift.astype(int), axis=(0, 1))
         center = center + shift * grid.discretization
-    window = np.exp(-(_distance(grid, center) ** 2) / (2 * width**2))
+    window = np.exp(-(periodic_distance(grid, center) ** 2) / (2 * width**2))
     return ScalarField(grid, background + (data - background) * window, label="density")

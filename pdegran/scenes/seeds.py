@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 import pde
 
-from ..initial import initial_state
+from ..initial import initial_state, periodic_distance
 from ..validation import check_finite_number
 
 
@@ -30,10 +30,7 @@ def _offsets(grid: pde.CartesianGrid, offsets: np.ndarray) -> np.ndarray:
     """Minimum-image distances of every cell from the grid's centre + each offset."""
     lower = np.array([b[0] for b in grid.axes_bounds])
     lengths = np.array([b[1] - b[0] for b in grid.axes_bounds])
-    centres = lower + lengths / 2 + offsets
-    delta = grid.cell_coords[..., None, :] - centres
-    delta -= lengths * np.round(delta / lengths)
-    return np.sqrt((delta**2).sum(axis=-1))
+    return periodic_distance(grid, lower + lengths / 2 + offsets)
 
 
 def _check_layer(mean: float, noise: float) -> None:
@@ -157,7 +154,7 @@ class RingedBump:
 
     def make(self, grid: pde.CartesianGrid, seed: int) -> pde.ScalarField:
         """The density on `grid` for this seed of the layer's noise."""
-        r = _offsets(grid, np.zeros((1, 2)))[..., 0]
+        r = periodic_distance(grid)
         bump = np.exp(-(r**2) / (2 * self.width**2))
         ring = np.exp(-((r - self.ring_radius) ** 2) / (2 * self.width**2))
         shape = bump - ring * bump.sum() / ring.sum()
