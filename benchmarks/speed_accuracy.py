@@ -46,7 +46,6 @@ Run (about 40 minutes on two shared cores)::
 from __future__ import annotations
 
 import argparse
-import csv
 import io
 import json
 import logging
@@ -66,7 +65,7 @@ sys.path.insert(0, str(HERE))
 import _speed_accuracy as sa  # noqa: E402
 
 from pdegran.models.granular.diffusion import smallest_diffusion_steps  # noqa: E402
-from pdegran.sweeps.store import write_atomic  # noqa: E402
+from pdegran.sweeps.store import csv_table, write_atomic  # noqa: E402
 
 _logger = logging.getLogger("speed_accuracy")
 
@@ -464,15 +463,12 @@ def analyse_onsets(records: dict, saturated: list[dict]) -> list[dict]:
 
 
 def write_csv(path: Path, rows: list[dict]) -> None:
+    """The rows under the union of their keys, numbers to 6 digits."""
     columns = []
     for row in rows:
         columns += [k for k in row if k not in columns]
-    text = io.StringIO()
-    writer = csv.DictWriter(text, columns, lineterminator="\n")
-    writer.writeheader()
-    for row in rows:
-        writer.writerow({k: _cell(v) for k, v in row.items()})
-    write_atomic(path, text.getvalue().encode())
+    cells = [[_cell(row.get(k)) for k in columns] for row in rows]
+    write_atomic(path, csv_table(columns, cells))
 
 
 def _cell(value: Any) -> str:
