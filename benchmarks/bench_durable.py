@@ -29,7 +29,7 @@ import pde
 from pde.trackers.base import TrackerBase
 
 import pdegran
-from pdegran.runner import STORED_FRAMES
+from pdegran.runs.runner import STORED_FRAMES
 from pdegran.trackers import MassTracker, PhaseSnapshotTracker
 
 FRAMES = 50

@@ -52,9 +52,9 @@ from typing import Any
 
 import numpy as np
 
+from pdegran.core.io import csv_table, write_atomic
 from pdegran.sweeps import SweepSpec, run_sweep
 from pdegran.sweeps.localized import Trial, run_trial
-from pdegran.sweeps.store import csv_table, write_atomic
 from pdegran.trackers.localized import OUTCOMES
 
 _logger = logging.getLogger("oscillon_search")

@@ -64,8 +64,8 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 import _speed_accuracy as sa  # noqa: E402
 
+from pdegran.core.io import csv_table, write_atomic  # noqa: E402
 from pdegran.models.granular.diffusion import smallest_diffusion_steps  # noqa: E402
-from pdegran.sweeps.store import csv_table, write_atomic  # noqa: E402
 
 _logger = logging.getLogger("speed_accuracy")
 

@@ -4,23 +4,40 @@ The model of Ko, Jeong and Moon maps the density of a granular layer from one
 layer-plate collision to the next: a nonlocal, mass-conserving grain transfer within a
 disc, then diffusion. Two further models sit beside it: the continuum coupled map of
 Venkataramani and Ott (:class:`CoupledMapPDE`, a map as well) and the order-parameter
-model of Tsimring and Aranson (:class:`OrderParameterPDE`, a py-pde PDE). Importing the
-package registers its solver (``"granular"``) and its trackers (``"phases"``,
-``"mass"``, ``"pattern"``, ``"periodic_state"``, ``"mobility"``, ``"checkpoint"``) with
+model of Tsimring and Aranson (:class:`OrderParameterPDE`, a py-pde PDE).
+
+Importing the package registers its solver (``"map"``, also under its older name
+``"granular"``) and its trackers (``"phases"``, ``"mass"``, ``"pattern"``,
+``"periodic_state"``, ``"mobility"``, ``"localized_structure"``, ``"checkpoint"``) with
 py-pde; where no ffmpeg is installed it puts the imageio-ffmpeg wheel's binary on the
-PATH, so py-pde's movies work (:mod:`pdegran.ffmpeg`). Phase-diagram sweeps on Dask
-live in :mod:`pdegran.sweeps` (imported on demand).
+PATH, so py-pde's movies work (:mod:`pdegran.ffmpeg`).
+
+========================= ==============================================================
+package                   what it holds
+========================= ==============================================================
+:mod:`pdegran.core`       the map solver, argument checks, atomic files, durable HDF5
+:mod:`pdegran.models`     the models, one module or subpackage each
+:mod:`pdegran.analysis`   spectra, classification, oscillons, period of any field
+:mod:`pdegran.trackers`   py-pde trackers, registered by name
+:mod:`pdegran.scenes`     named presets of every figure, and their registry
+:mod:`pdegran.runs`       resumable scene runs (``pdegran run``; imported on demand)
+:mod:`pdegran.sweeps`     phase-diagram sweeps on Dask (``pdegran sweep``; imported on
+                          demand)
+========================= ==============================================================
 """
 
 from __future__ import annotations
 
-from . import analysis, models, scenes, trackers
-from .checkpoint import CheckpointTracker, read_checkpoint
+from . import _moved, analysis, models, scenes, trackers
+from ._version import __version__
+from .core.solver import GranularMapSolver, MapSolver
+from .core.storage import DurableFileStorage
 from .ffmpeg import provide_ffmpeg
 from .initial import cut_patch, gaussian_bump, initial_state
 from .models.coupled_map import CoupledMapCondition, CoupledMapPDE
 from .models.granular import (
     Condition,
+    GranularCondition,
     GranularPDE,
     case2_fraction,
     diffuse,
@@ -30,11 +47,9 @@ from .models.granular import (
     transfer,
 )
 from .models.order_parameter import OrderParameterPDE
-from .solver import GranularMapSolver
-from .storage import DurableFileStorage
+from .trackers.checkpoint import CheckpointTracker, read_checkpoint
 
-__version__ = "0.2.0"
-
+_moved.install()
 provide_ffmpeg()
 
 __all__ = [
@@ -43,9 +58,12 @@ __all__ = [
     "CoupledMapCondition",
     "CoupledMapPDE",
     "DurableFileStorage",
+    "GranularCondition",
     "GranularMapSolver",
     "GranularPDE",
+    "MapSolver",
     "OrderParameterPDE",
+    "__version__",
     "analysis",
     "case2_fraction",
     "cut_patch",

@@ -146,7 +146,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command == "sweep":
         return _sweep(parser, args)
 
-    from .runner import run_scene
+    from .runs import run_scene
 
     overrides = dict(args.set)
     for key in ("steps", "size", "seed"):

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from pde import ScalarField
 
-from .validation import check_dtype, check_finite_number, check_grid
+from .core.validation import check_dtype, check_finite_number, check_grid
 
 if TYPE_CHECKING:
     from numpy.typing import DTypeLike

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from .base import MapCondition, MapPDE, MapStepError, step_index
 from .coupled_map import CoupledMapCondition, CoupledMapPDE
-from .granular import Condition, GranularPDE
+from .granular import Condition, GranularCondition, GranularPDE
 from .order_parameter import OrderParameterPDE
 from .spectral import SpectralFilter
 
@@ -30,6 +30,7 @@ __all__ = [
     "Condition",
     "CoupledMapCondition",
     "CoupledMapPDE",
+    "GranularCondition",
     "GranularPDE",
     "MapCondition",
     "MapPDE",

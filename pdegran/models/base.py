@@ -5,7 +5,7 @@ parameters for one step form a condition (a frozen dataclass derived from
 :class:`MapCondition`); a model holds one or more and applies them in turn, so the step
 from t = n to n + 1 applies ``conditions[n % len(conditions)]`` with n absolute. The
 model builds, for a given state, one compiled step per condition
-(:meth:`MapPDE.make_steps`); :class:`~pdegran.GranularMapSolver` loops over them.
+(:meth:`MapPDE.make_steps`); :class:`~pdegran.MapSolver` loops over them.
 """
 
 from __future__ import annotations
@@ -17,8 +17,9 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from pde import PDEBase
+from pde.solvers import registered_solvers
 
-from ..validation import check_finite_number
+from ..core.validation import check_finite_number
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -89,6 +90,17 @@ def check_time_step(dt: float | None) -> None:
         raise ValueError(msg)
 
 
+def _advances_maps(solver: Any) -> bool:
+    """Whether `solver` (a registered name or a solver class) advances map models.
+
+    A map solver declares the unit of its time steps, :data:`TIME_UNIT`; the check
+    looks it up in py-pde's public registry and needs no import of the solver.
+    """
+    if isinstance(solver, str):
+        solver = registered_solvers().get(solver)
+    return isinstance(solver, type) and getattr(solver, "time_unit", None) == TIME_UNIT
+
+
 class MapCondition:
     """Base of the parameter sets of one step of a map model (frozen dataclasses).
 
@@ -97,8 +109,8 @@ class MapCondition:
     """
 
     bounds: ClassVar[dict[str, dict[str, Any]]] = {}
-    """dict: keyword arguments of :func:`~pdegran.validation.check_finite_number` for
-    each numeric field"""
+    """dict: keyword arguments of
+    :func:`~pdegran.core.validation.check_finite_number` for each numeric field"""
 
     def __post_init__(self) -> None:
         for name, bounds in self.bounds.items():
@@ -184,12 +196,12 @@ class MapPDE(PDEBase):
             f"{name} is a map from one layer-plate collision to the next, not a "
             "differential equation: it has no evolution rate, so py-pde's generic "
             "solvers cannot integrate it. Use eq.solve(state, t_range) "
-            "(solver='granular', dt=1) or "
-            "pde.Controller(pdegran.GranularMapSolver(eq), t_range, tracker)."
+            "(solver='map', dt=1) or "
+            "pde.Controller(pdegran.MapSolver(eq), t_range, tracker)."
         )
 
     def solve(
-        self, state, t_range, dt=None, tracker="auto", *, solver="granular", **kwargs
+        self, state, t_range, dt=None, tracker="auto", *, solver="map", **kwargs
     ):
         """Run the map from `state` over `t_range` (in collisions).
 
@@ -201,24 +213,16 @@ class MapPDE(PDEBase):
             t_range (float or tuple): Time range; one unit is one collision
             dt (float): Must be None or 1
             tracker: py-pde trackers, as for :meth:`pde.PDEBase.solve`
-            solver (str or class): "granular" or a subclass of
-                :class:`~pdegran.GranularMapSolver`
+            solver (str or class): "map" (or its older name "granular"), or a
+                subclass of :class:`~pdegran.MapSolver`
             **kwargs: Passed on to :meth:`pde.PDEBase.solve` (e.g. `ret_info`)
 
         Returns:
             The final state, as :meth:`pde.PDEBase.solve` returns it
         """
-        from ..solver import GranularMapSolver
-
         check_time_step(dt)
         check_time_range(t_range)
-        solver_class = solver
-        if isinstance(solver, str):
-            solver_class = GranularMapSolver._subclasses.get(solver)
-        if not (
-            isinstance(solver_class, type)
-            and issubclass(solver_class, GranularMapSolver)
-        ):
+        if not _advances_maps(solver):
             msg = (
                 f"{self.__class__.__name__} cannot use solver {solver!r}. "
                 f"{self.map_only_message}"

@@ -37,9 +37,10 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from ..validation import check_grid, check_real_field
+from ..core.fourier import wavenumbers_squared
+from ..core.validation import check_grid, check_real_field
 from .base import MapCondition, MapPDE
-from .spectral import SpectralFilter, wavenumbers_squared
+from .spectral import SpectralFilter
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence

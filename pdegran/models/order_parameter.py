@@ -52,7 +52,8 @@ import numba as nb
 import numpy as np
 from pde import FieldCollection, PDEBase, ScalarField
 
-from ..validation import check_finite_number, check_grid, check_real_field
+from ..core.fourier import wavevectors
+from ..core.validation import check_finite_number, check_grid, check_real_field
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -435,10 +436,8 @@ def laplacian_eigenvalues(grid) -> np.ndarray:
         :class:`~numpy.ndarray`: (4 / dx^2) (sin^2(kx dx / 2) + sin^2(ky dx / 2))
     """
     dx = check_grid(grid)
-    kx = 2 * np.pi * np.fft.fftfreq(grid.shape[0], dx)
-    ky = 2 * np.pi * np.fft.fftfreq(grid.shape[1], dx)
-    sx, sy = np.sin(kx * dx / 2) ** 2, np.sin(ky * dx / 2) ** 2
-    return 4 / dx**2 * (sx[:, None] + sy[None, :])
+    k0, k1 = wavevectors(grid.shape, dx)
+    return 4 / dx**2 * (np.sin(k0 * dx / 2) ** 2 + np.sin(k1 * dx / 2) ** 2)
 
 
 def _rk4_limit(eigenvalues: np.ndarray) -> float:

@@ -13,23 +13,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy import fft
 
+from ..core.fourier import wavenumbers_squared
+
 if TYPE_CHECKING:
     from collections.abc import Callable
-
-
-def wavenumbers_squared(shape: tuple[int, int], dx: float) -> np.ndarray:
-    """|k|^2 of the modes of :func:`scipy.fft.rfft2` on a periodic grid.
-
-    Args:
-        shape (tuple): Number of grid points along both axes
-        dx (float): Grid spacing (the same on both axes)
-
-    Returns:
-        :class:`~numpy.ndarray`: array of the shape of the half-plane spectrum
-    """
-    kx = 2 * np.pi * fft.fftfreq(shape[0], dx)
-    ky = 2 * np.pi * fft.rfftfreq(shape[1], dx)
-    return kx[:, None] ** 2 + ky[None, :] ** 2
 
 
 class SpectralFilter:
@@ -47,7 +34,7 @@ class SpectralFilter:
     ):
         """
         Args:
-            shape (tuple): Number of grid points along both axes
+            shape (tuple): Number of grid points (n0, n1) along axes 0 and 1
             dx (float): Grid spacing
             factor (callable): f(k2), evaluated on an array of |k|^2
         """

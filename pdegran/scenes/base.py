@@ -22,9 +22,9 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import numpy as np
 import pde
 
+from ..core.validation import check_finite_number
 from ..initial import cut_patch, gaussian_bump, initial_state
 from ..trackers import MassTracker
-from ..validation import check_finite_number
 
 if TYPE_CHECKING:
     from pde import ScalarField
@@ -162,7 +162,7 @@ class SceneBase(ABC):
         "spacing": {"minimum": 0.0, "strict": True}
     }
     """dict: bounds of settable float fields (as for
-    :func:`~pdegran.validation.check_finite_number`); others need only be finite"""
+    :func:`~pdegran.core.validation.check_finite_number`); others need only be finite"""
     condition_fields: ClassVar[frozenset[str]] = frozenset()
     """frozenset: condition fields that an override sets on every condition (all
     fields of one condition are reached with ``conditions.<i>.<field>``)"""

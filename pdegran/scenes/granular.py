@@ -7,8 +7,8 @@ from typing import Any, ClassVar
 
 from pde import ScalarField
 
+from ..core.validation import check_dtype
 from ..models.granular import Condition, GranularPDE, check_disc_kind, method_class
-from ..validation import check_dtype
 from .base import FinalStateOf, PatchOf, SceneBase, register_scene
 from .seeds import Excitations
 

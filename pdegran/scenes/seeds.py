@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 import pde
 
+from ..core.validation import check_finite_number
 from ..initial import initial_state, periodic_distance
-from ..validation import check_finite_number
 
 
 def _offsets(grid: pde.CartesianGrid, offsets: np.ndarray) -> np.ndarray:

@@ -20,10 +20,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pde
 
+from ..core.validation import check_finite_number, check_integer
 from ..scenes import PatchOf, get_scene
 from ..scenes.seeds import Excitations, RingedBump
 from ..trackers.localized import BURST, LocalizedStructureTracker
-from ..validation import check_finite_number, check_integer
 from .spec import check_templates, templated_model
 
 if TYPE_CHECKING:

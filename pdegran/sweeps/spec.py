@@ -11,9 +11,9 @@ from typing import Any
 import numpy as np
 import pde
 
+from ..core.validation import check_finite_number, check_integer
 from ..initial import initial_state
 from ..models.granular import Condition, GranularPDE
-from ..validation import check_finite_number, check_integer
 
 DECIMALS = 10
 """int: alpha and epsilon values are rounded to this many decimals, so that the values

@@ -16,16 +16,15 @@ record exists, and its state is written before it.
 
 from __future__ import annotations
 
-import csv
 import io
 import json
-import os
 import shutil
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..core.io import csv_table, write_atomic
 from .point import DIRECTIONS, RECORD_FIELDS
 from .transitions import Transition, find_transitions
 
@@ -44,29 +43,6 @@ class SweepDirectoryError(ValueError):
     """The output directory holds something the sweep must not overwrite."""
 
 
-def write_atomic(path: Path, data: bytes) -> None:
-    """Write `data` to `path` through a temporary file and a rename."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_bytes(data)
-    os.replace(tmp, path)
-
-
-def _csv_value(value: Any) -> str:
-    """A CSV cell: empty for None, lower-case booleans, exact floats."""
-    if value is None:
-        return ""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    return repr(value) if isinstance(value, float) else str(value)
-
-
-def csv_table(header: list[str], rows: list[list[Any]]) -> bytes:
-    """CSV text of `rows` under `header`."""
-    text = io.StringIO()
-    writer = csv.writer(text, lineterminator="\n")
-    writer.writerow(header)
-    writer.writerows([[_csv_value(v) for v in row] for row in rows])
-    return text.getvalue().encode()
 
 
 def _settings(spec: SweepSpec) -> dict[str, Any]:

@@ -9,7 +9,13 @@ PatternTracker            ``pattern``             ``classify``'s kind over time
 PeriodicStateTracker      ``periodic_state``      stops once periodic, with the period
 MobilityTracker           ``mobility``            fraction of sites in Case 2
 LocalizedStructureTracker ``localized_structure`` oscillons of a localized structure
+CheckpointTracker         ``checkpoint``          what a killed run needs to resume
 ========================= ======================= ====================================
+
+Trackers that record a series of values derive from :class:`TrackedSeries`
+(:mod:`~pdegran.trackers.base`) besides py-pde's
+:class:`~pde.trackers.base.TrackerBase`: it gives them NumPy, dict and file access and
+what a checkpoint saves of them.
 
 They live inside the package because a top-level package named ``trackers`` would
 clash with an unrelated library of that name on PyPI.
@@ -17,7 +23,8 @@ clash with an unrelated library of that name on PyPI.
 
 from __future__ import annotations
 
-from ._series import read_tracker_data
+from .base import TrackedSeries, read_tracker_data
+from .checkpoint import Checkpoint, CheckpointTracker, read_checkpoint
 from .interrupts import BurstInterrupts
 from .localized import LocalizedStructureTracker
 from .mass import MassTracker
@@ -28,11 +35,15 @@ from .phases import PhaseSnapshotTracker
 
 __all__ = [
     "BurstInterrupts",
+    "Checkpoint",
+    "CheckpointTracker",
     "LocalizedStructureTracker",
     "MassTracker",
     "MobilityTracker",
     "PatternTracker",
     "PeriodicStateTracker",
     "PhaseSnapshotTracker",
+    "TrackedSeries",
+    "read_checkpoint",
     "read_tracker_data",
 ]

@@ -30,7 +30,7 @@ import pde
 from pde.trackers.base import FinishedSimulation, TrackerBase
 
 from ..analysis import LOCALIZED_COVERAGE, census, classify, period, structure_centre
-from ._series import TrackedSeries
+from .base import TrackedSeries
 from .interrupts import BurstInterrupts
 
 if TYPE_CHECKING:

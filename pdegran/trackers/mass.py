@@ -8,7 +8,7 @@ import numpy as np
 from pde import FieldCollection
 from pde.trackers.trackers import MaterialConservationTracker
 
-from ._series import TrackedSeries
+from .base import TrackedSeries
 
 if TYPE_CHECKING:
     from pathlib import Path

@@ -7,12 +7,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 from pde.trackers.base import TrackerBase
 
+from ..core.validation import check_grid
 from ..models.base import step_index
 from ..models.granular import Condition, GranularPDE, TransferStage
 from ..models.granular.functions import paper_mobility, paper_slope
 from ..models.granular.model import function_name
-from ..validation import check_grid
-from ._series import TrackedSeries
+from .base import TrackedSeries
 
 if TYPE_CHECKING:
     from pathlib import Path

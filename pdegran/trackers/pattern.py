@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 from pde.trackers.base import FinishedSimulation, TrackerBase
 
 from ..analysis import PatternClass, classify
-from ._series import TrackedSeries
+from .base import TrackedSeries
 
 if TYPE_CHECKING:
     from pathlib import Path

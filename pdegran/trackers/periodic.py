@@ -10,7 +10,7 @@ from pde.trackers.base import FinishedSimulation, TrackerBase
 
 from ..analysis import is_flat, pattern_field, period
 from ..models.base import counts_collisions
-from ._series import TrackedSeries
+from .base import TrackedSeries
 from .interrupts import BurstInterrupts
 
 if TYPE_CHECKING:

@@ -18,7 +18,7 @@ module                    what it holds
 
 from __future__ import annotations
 
-from .condition import Condition
+from .condition import Condition, GranularCondition
 from .diffusion import DiffusionStage, diffuse, method_class
 from .disc import check_disc_kind
 from .functions import paper_mobility, paper_slope
@@ -30,6 +30,7 @@ __all__ = [
     "Condition",
     "DiffusionStage",
     "FlatOnset",
+    "GranularCondition",
     "GranularPDE",
     "TransferStage",
     "case2_fraction",

@@ -11,7 +11,7 @@ from .disc import check_disc_kind
 
 
 @dataclass(frozen=True)
-class Condition(MapCondition):
+class GranularCondition(MapCondition):
     """Parameters of one step of the map: how hard and how mobile the collision is.
 
     Alternating two conditions gives the paper's hexagons (its Fig. 5 caption lists
@@ -54,3 +54,7 @@ class Condition(MapCondition):
         if self.diffusion_steps is not None:
             steps = positive_count(self.diffusion_steps, "diffusion_steps")
             object.__setattr__(self, "diffusion_steps", steps)
+
+
+Condition = GranularCondition
+"""The name of :class:`GranularCondition` in pdegran 0.1 and 0.2."""

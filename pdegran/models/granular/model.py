@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ...validation import check_density, check_grid
+from ...core.validation import check_density, check_grid
 from ..base import MapPDE
 from .condition import Condition
 from .diffusion import DiffusionStage, check_method_options

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import fft
 
+from ...core.fourier import wavevectors
 from .disc import make_disc
 
 
@@ -61,13 +62,6 @@ class FlatOnset:
         return 2 * np.pi / self.wavenumber
 
 
-def _wavevectors(shape: tuple[int, int], dx: float) -> tuple[np.ndarray, np.ndarray]:
-    """The wave vectors of a real FFT of `shape` (the diffusion stage's layout)."""
-    k0 = 2 * np.pi * fft.fftfreq(shape[0], dx)
-    k1 = 2 * np.pi * fft.rfftfreq(shape[1], dx)
-    return np.meshgrid(k0, k1, indexing="ij")
-
-
 def disc_transform(
     shape: tuple[int, int], dx: float, radius: float, *, disc: str = "lattice"
 ) -> np.ndarray:
@@ -82,7 +76,7 @@ def disc_transform(
     Returns:
         :class:`~numpy.ndarray`: h on the real-FFT layout, shape (n0, n1 // 2 + 1)
     """
-    k0, k1 = _wavevectors(shape, dx)
+    k0, k1 = wavevectors(shape, dx, real=True)
     h = np.zeros_like(k0)
     offsets = make_disc(radius, dx, disc)
     for i, j, weight in zip(offsets.di, offsets.dj, offsets.weights, strict=True):
@@ -114,7 +108,7 @@ def flat_growth_factors(
     Returns:
         :class:`~numpy.ndarray`: lambda on the real-FFT layout
     """
-    k0, k1 = _wavevectors(shape, dx)
+    k0, k1 = wavevectors(shape, dx, real=True)
     h = disc_transform(shape, dx, radius, disc=disc)
     return (1 + alpha * (h - 1)) * np.exp(-diffusion * (k0**2 + k1**2))
 
@@ -174,7 +168,7 @@ def flat_onset(
     Returns:
         :class:`FlatOnset`: alpha_c, a critical wave vector and its h(k)
     """
-    k0, k1 = _wavevectors(shape, dx)
+    k0, k1 = wavevectors(shape, dx, real=True)
     h = disc_transform(shape, dx, radius, disc=disc)
     # lambda < -1  <=>  alpha (1 - h) > 1 + exp(D t_d k^2); h = 1 only for k = 0
     damping = 1 - h

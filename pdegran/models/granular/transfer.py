@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ...validation import check_density, check_dtype, check_finite_number
+from ...core.validation import check_density, check_dtype, check_finite_number
 from ._transfer_kernel import transfer_kernel
 from .condition import Condition
 from .disc import check_disc, make_disc

@@ -9,7 +9,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ....validation import check_finite_number
+from ....core.validation import check_finite_number
 
 STATE_DTYPES = (np.dtype(np.float64), np.dtype(np.float32))
 """tuple: the data types a density may have; each method keeps the state's type"""

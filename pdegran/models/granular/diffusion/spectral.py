@@ -15,8 +15,8 @@ from __future__ import annotations
 from abc import abstractmethod
 
 import numpy as np
-from scipy import fft
 
+from ....core.fourier import wavenumbers_squared
 from ._spectral_kernel import diffuse_spectral
 from .base import DiffusionMethod
 from .symbol import laplacian_symbol
@@ -54,9 +54,7 @@ class SpectralDiffusion(FourierDiffusion):
 
     def symbol(self) -> np.ndarray:
         """The continuum symbol :math:`-k^2`."""
-        ky = 2 * np.pi * fft.fftfreq(self.shape[0], self.dx)
-        kx = 2 * np.pi * fft.rfftfreq(self.shape[1], self.dx)
-        return -(ky[:, None] ** 2 + kx[None, :] ** 2)
+        return -wavenumbers_squared(self.shape, self.dx)
 
 
 class StencilSpectralDiffusion(FourierDiffusion):

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from ....validation import check_density, check_finite_number
+from ....core.validation import check_density, check_finite_number
 from .base import DiffusionMethod, check_dtype, method_class, positive_count
 
 

@@ -90,7 +90,7 @@ def test_a_frame_interrupted_at_any_step_leaves_a_complete_file(
 ):
     """The file holds the frames before (or with) the interrupted one, and appending
     continues from it as from any file."""
-    import pdegran.storage
+    import pdegran.core.storage
 
     path = tmp_path / "run.h5"
     storage = DurableFileStorage(path)
@@ -114,11 +114,11 @@ def test_a_frame_interrupted_at_any_step_leaves_a_complete_file(
 
     with monkeypatch.context() as patch:
         if moment == "spare written":
-            patch.setattr(pdegran.storage, "hdf_write_attributes", attributes)
+            patch.setattr(pdegran.core.storage, "hdf_write_attributes", attributes)
         elif moment == "linked":
-            patch.setattr(pdegran.storage.os, "link", link)
+            patch.setattr(pdegran.core.storage.os, "link", link)
         else:
-            patch.setattr(pdegran.storage.os, "replace", replace)
+            patch.setattr(pdegran.core.storage.os, "replace", replace)
         with pytest.raises(Killed):
             storage.append(fields[3], 3)
     stored = stored_frames(path)
@@ -136,12 +136,12 @@ def test_a_frame_interrupted_at_any_step_leaves_a_complete_file(
 
 def test_without_hard_links_frames_go_into_copies(tmp_path, fields, monkeypatch):
     """A file system without hard links: the same file, each frame via a copy."""
-    import pdegran.storage
+    import pdegran.core.storage
 
     def no_link(*args):
         raise PermissionError
 
-    monkeypatch.setattr(pdegran.storage.os, "link", no_link)
+    monkeypatch.setattr(pdegran.core.storage.os, "link", no_link)
     path = tmp_path / "run.h5"
     storage = DurableFileStorage(path)
     storage.start_writing(fields[0])
@@ -185,7 +185,7 @@ def test_other_data_shapes_are_refused_in_append_mode(tmp_path, fields):
     assert len(pde.FileStorage(path, write_mode="read_only")) == 1
 
 
-RECIPE = Path(__file__).parents[1] / "examples" / "restart" / "continue_killed_run.py"
+RECIPE = Path(__file__).parents[2] / "examples" / "restart" / "continue_killed_run.py"
 
 
 def stored_frames(path):

@@ -9,20 +9,20 @@ from typing import TYPE_CHECKING, Any
 import pde
 from pde.trackers.base import TrackerBase
 
-from . import __version__
-from .analysis import classify
-from .checkpoint import CheckpointTracker, check_resumable
-from .ffmpeg import matplotlib_ffmpeg
-from .plotting import movie, perspective, shadowgraph
-from .rundir import RunDirectory
-from .storage import DurableFileStorage
-from .trackers import PhaseSnapshotTracker
-from .trackers._series import TrackedSeries, json_native
+from .._version import __version__
+from ..analysis import classify
+from ..core.io import json_native
+from ..core.storage import DurableFileStorage
+from ..ffmpeg import matplotlib_ffmpeg
+from ..plotting import movie, perspective, shadowgraph
+from ..trackers import PhaseSnapshotTracker, TrackedSeries
+from ..trackers.checkpoint import CheckpointTracker, check_resumable
+from .directory import RunDirectory
 
 if TYPE_CHECKING:
     from pathlib import Path
 
-    from .scenes import SceneBase
+    from ..scenes import SceneBase
 
 _logger = logging.getLogger(__name__)
 

@@ -1,5 +1,10 @@
 """The map solver: advances any map model (:class:`~pdegran.models.MapPDE`) one
-collision per step."""
+collision per step.
+
+:class:`MapSolver` (py-pde name ``"map"``) serves every map model;
+:class:`GranularMapSolver` (``"granular"``) is the same solver under the name that
+pdegran 0.1 and 0.2 used, kept so that ``solver="granular"`` goes on working.
+"""
 
 from __future__ import annotations
 
@@ -8,7 +13,7 @@ from typing import TYPE_CHECKING
 
 from pde.solvers.base import SolverBase
 
-from .models.base import TIME_UNIT, MapPDE, MapStepError, check_time_step, step_index
+from ..models.base import TIME_UNIT, MapPDE, MapStepError, check_time_step, step_index
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -16,8 +21,8 @@ if TYPE_CHECKING:
     from pde.fields.base import FieldBase
 
 
-class GranularMapSolver(SolverBase):
-    """Apply a map model of a granular layer once per unit of time.
+class MapSolver(SolverBase):
+    """Apply a map model once per unit of time: one step per layer-plate collision.
 
     The solver builds its own stepper, a Python loop over the compiled steps that the
     model provides (:meth:`~pdegran.models.MapPDE.make_steps`, e.g. the numba
@@ -29,8 +34,10 @@ class GranularMapSolver(SolverBase):
     the last step (for :class:`~pdegran.GranularPDE`, the fraction of sites in Case 2).
     """
 
-    name = "granular"
+    name = "map"
     dt_default = 1.0
+    time_unit = TIME_UNIT
+    """str: one step advances one collision (trackers read it from :attr:`info`)"""
 
     def __init__(self, pde: MapPDE, *, backend: str = "numba"):
         """
@@ -40,17 +47,19 @@ class GranularMapSolver(SolverBase):
             backend (str): Only "numba" (or "auto") is supported
         """
         if not isinstance(pde, MapPDE):
+            name = self.__class__.__name__
             msg = (
-                f"GranularMapSolver advances a map model (pdegran.models.MapPDE, e.g. "
+                f"{name} advances a map model (pdegran.models.MapPDE, e.g. "
                 f"pdegran.GranularPDE), not {pde!r}"
             )
             raise ValueError(msg)
         if backend not in {"auto", "numba"}:
-            msg = f"GranularMapSolver runs on numba only, not backend {backend!r}"
+            name = self.__class__.__name__
+            msg = f"{name} runs on numba only, not backend {backend!r}"
             raise ValueError(msg)
         super().__init__(pde, backend="numba")
         self.info["model"] = pde.parameters
-        self.info["time_unit"] = TIME_UNIT  # trackers read it: consecutive steps
+        self.info["time_unit"] = self.time_unit  # trackers: consecutive steps
 
     def make_stepper(
         self, state: FieldBase, dt: float | None = None
@@ -98,4 +107,10 @@ class GranularMapSolver(SolverBase):
         return stepper
 
 
-__all__ = ["GranularMapSolver"]
+class GranularMapSolver(MapSolver):
+    """:class:`MapSolver` under its name of pdegran 0.1 and 0.2, ``"granular"``."""
+
+    name = "granular"
+
+
+__all__ = ["GranularMapSolver", "MapSolver"]

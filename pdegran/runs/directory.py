@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import contextlib
 import json
-import os
 import shutil
 import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .checkpoint import STATE
+from ..core.io import write_json
+from ..trackers.checkpoint import STATE
 
 if TYPE_CHECKING:
     from collections.abc import Iterator, Sequence
@@ -158,12 +158,6 @@ class RunDirectory:
         return json.loads((self.path / SUMMARY).read_text())
 
 
-def write_json(path: Path, data: Any) -> None:
-    """Write `data` as JSON (without nan) to a file that is complete at any moment."""
-    partial = path.with_name(f".{path.name}.partial")
-    partial.write_text(json.dumps(data, indent=2, allow_nan=False))
-    os.replace(partial, path)
-
 
 def _remove_folders(folders: Sequence[Path]) -> None:
     """Remove the folders that are empty, innermost first."""
@@ -195,4 +189,4 @@ def _differences(recorded: dict[str, Any], current: dict[str, Any]) -> str:
     return "; ".join(f"{key}: {old.get(key)} -> {new.get(key)}" for key in keys)
 
 
-__all__ = ["RunDirectory", "write_json"]
+__all__ = ["RunDirectory"]

@@ -8,7 +8,6 @@ import pytest
 
 import pdegran
 from pdegran import CheckpointTracker, DurableFileStorage, read_checkpoint
-from pdegran.checkpoint import RecordedInterrupts
 from pdegran.trackers import (
     BurstInterrupts,
     MassTracker,
@@ -17,6 +16,7 @@ from pdegran.trackers import (
     PeriodicStateTracker,
     PhaseSnapshotTracker,
 )
+from pdegran.trackers.checkpoint import RecordedInterrupts
 
 T_END = 40
 HEXAGONS = [

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from ..core.io import json_native, write_atomic
 
 
 class TrackedSeries:
@@ -64,7 +65,7 @@ class TrackedSeries:
         """
         path = Path(filename)
         if path.suffix == ".json":
-            path.write_text(json.dumps(self.to_dict(), allow_nan=False))
+            write_atomic(path, json.dumps(self.to_dict(), allow_nan=False))
         elif path.suffix == ".npz":
             np.savez(path, **self.data)
         else:
@@ -108,11 +109,3 @@ def read_tracker_data(filename: str | Path) -> dict[str, np.ndarray]:
     msg = f"Tracker data are read from .json or .npz files, not {path.name!r}"
     raise ValueError(msg)
 
-
-def json_native(value: Any) -> Any:
-    """`value` as JSON allows it: NumPy scalars as Python ones, nan and inf as None."""
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value

@@ -107,15 +107,15 @@ def test_resume_after_failing_before_anything_saved_or_at_the_end(
     tmp_path, reference, monkeypatch, stage
 ):
     """Nothing saved yet: --resume starts the run; results lost: they are redone."""
-    import pdegran.checkpoint
-    import pdegran.rundir
+    import pdegran.runs.directory
+    import pdegran.trackers.checkpoint
 
     def fail(*args, **kwargs):
         raise OSError(stage)
 
     module, name = {
-        "first checkpoint": (pdegran.checkpoint, "_write_atomic"),
-        "summary": (pdegran.rundir, "write_json"),
+        "first checkpoint": (pdegran.trackers.checkpoint, "write_npz"),
+        "summary": (pdegran.runs.directory, "write_json"),
     }[stage]
     out = tmp_path / "hex"
     with monkeypatch.context() as patch:
@@ -162,14 +162,13 @@ def test_scene_tracker_without_checkpoint_support_runs_without_checkpoints(
     resumable and saves no checkpoint (so --resume would start it anew)."""
     import dataclasses
 
-    import pdegran.checkpoint
-    from pdegran.runner import run_scene
+    import pdegran.trackers.checkpoint
+    from pdegran.runs import run_scene
     from pdegran.scenes import get_scene
 
     saved = []
-    monkeypatch.setattr(
-        pdegran.checkpoint.CheckpointTracker, "_write", lambda *a: saved.append(a)
-    )
+    tracker = pdegran.trackers.checkpoint.CheckpointTracker
+    monkeypatch.setattr(tracker, "_write", lambda *a: saved.append(a))
     scene = dataclasses.replace(
         get_scene("squares"), trackers=("mobility", "steady_state"), size=32, steps=4
     )

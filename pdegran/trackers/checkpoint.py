@@ -23,7 +23,6 @@ how many.
 from __future__ import annotations
 
 import json
-import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,7 +36,8 @@ from pde.trackers.base import TrackerBase
 from pde.trackers.interrupts import InterruptsBase
 from pde.trackers.trackers import ConsistencyTracker, PrintTracker, ProgressTracker
 
-from .storage import DurableFileStorage
+from ..core.io import write_npz
+from ..core.storage import DurableFileStorage
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -302,7 +302,7 @@ class CheckpointTracker(TrackerBase):
         if len(storage) > saved:  # a new name: the last checkpoint lists the old ones
             name = f"frames-{key}-at-{t:g}.npz"
             times = np.array(storage.times[saved:], dtype=float)
-            _write_atomic(
+            write_npz(
                 self.folder / name, times=times, data=np.array(storage.data[saved:])
             )
             segments = [*segments, [saved, len(storage), name]]
@@ -337,7 +337,7 @@ class CheckpointTracker(TrackerBase):
             "trackers": _pack(trackers, arrays),
         }
         arrays["document"] = np.array(json.dumps(document))
-        _write_atomic(self.folder / STATE, **arrays)  # the commit
+        write_npz(self.folder / STATE, **arrays)  # the commit
         self._logger.debug("Saved checkpoint at t=%g in %s", t, self.folder)
 
     def _remove_unlisted(self) -> None:
@@ -421,13 +421,6 @@ def _type_name(tracker: TrackerBase) -> str:
     """The qualified class name of a tracker."""
     return f"{type(tracker).__module__}.{type(tracker).__qualname__}"
 
-
-def _write_atomic(path: Path, **arrays: np.ndarray) -> None:
-    """Write arrays to an ``.npz`` file that is complete at any moment."""
-    partial = path.with_name(f".{path.name}.partial")
-    with partial.open("wb") as file:
-        np.savez(file, **arrays)
-    os.replace(partial, path)
 
 
 def _json_values(info: dict[str, Any]) -> dict[str, Any]:

@@ -1,0 +1,266 @@
+"""The kind of a pattern: flat, stripes, squares, hexagons, localized or disordered.
+
+All length scales used (smoothing, the neighbourhood in which extrema are sought, the
+window of the amplitude envelope) are measured in units of the pattern's own dominant
+wavelength, so the same thresholds apply to patterns of any size and grid spacing; each
+threshold's docstring says why it has its value.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from scipy import fft
+from scipy.spatial import cKDTree
+
+from .spectra import (
+    SMOOTHING,
+    _extrema,
+    _field_data,
+    _gauss,
+    _is_flat,
+    _peak_shell,
+    _smooth,
+    _Spectrum,
+    _spectrum,
+)
+
+_logger = logging.getLogger(__name__)
+
+
+PatternKind = Literal[
+    "flat", "stripes", "squares", "hexagons", "localized", "disordered"
+]
+
+COHERENCE_WINDOW = 1 / 2
+"""float: Width of the Gaussian (in wavelengths) over which the structure tensor is
+averaged. Half a wavelength averages over a whole unit cell: the residual modulation of
+the tensor at the wave number 2k of a stripe or sqrt(2) k of squares is below 1e-4."""
+
+ENVELOPE_WINDOW = 1.0
+"""float: Width of the Gaussian (in wavelengths) that turns the local deviation from the
+background into an amplitude envelope. It averages over several unit cells, so that the
+envelope of a domain-filling pattern, and even of isotropic noise, is nearly uniform
+(it stays above half its maximum on more than 98 % of the area), and still resolves
+patches a few wavelengths wide."""
+
+COVERAGE_LEVEL = 1 / 2
+"""float: The pattern covers the part of the domain where the amplitude envelope exceeds
+this fraction of its maximum: the usual full-width-at-half-maximum definition of a
+structure's extent."""
+
+LOCALIZED_COVERAGE = 1 / 2
+"""float: A pattern that covers less than this fraction of the domain is localized: it
+occupies a minority of the area while the rest stays flat. Domain-filling patterns,
+including polycrystals whose amplitude drops at grain boundaries, cover more than 0.9;
+the localized structures of the paper (a few cells) cover a few percent."""
+
+SPOT_NEIGHBOURHOOD = 1 / 2
+"""float: Side (in wavelengths) of the square neighbourhood in which a spot must be the
+extremum. It is well below the nearest-neighbour distances of the lattices of interest
+(square 1, triangular 2/sqrt(3), honeycomb 2/3 wavelengths) and suppresses the shallow
+wiggles that noise adds along ridges."""
+
+SPOT_LEVEL = 1 / 2
+"""float: A spot must deviate from the mean by at least this many standard deviations.
+Lattice sites of sinusoidal superpositions lie at 1.2 to 2.5 standard deviations, so
+they are all kept, while noise wiggles in flat regions are dropped."""
+
+ORDER_THRESHOLD = 0.65
+"""float: A spot set forms a lattice when its mean local bond-orientational order
+(psi4 or psi6, whichever is larger) reaches this value. For n bonds in random
+directions the expected |<exp(i n theta)>| is sqrt(pi / (4 n)) = 0.36 (n = 6) and 0.44
+(n = 4); the extrema of band-limited isotropic noise (many modes) score 0.49 on average
+and 0.61 at the 99th percentile, while lattices with grain boundaries and dislocations
+from real runs score 0.67 to 0.95 and perfect lattices 1."""
+
+STRIPE_COHERENCE = 0.6
+"""float: A pattern is striped when the gradient-energy weighted coherence of the
+structure tensor reaches this value. One plane wave gives 1 and superpositions of
+equally strong waves in two or three directions (squares, hexagons) give 0 to 0.3;
+band-limited isotropic noise gives 0.35 on average and 0.43 at the 99th percentile,
+labyrinthine stripes of real runs 0.74 to 0.85. The value lies midway."""
+
+ANGLE_TOLERANCE = np.pi / 9
+"""float: Angular tolerance (20 degrees) when matching the geometry of an oscillon
+structure, the angle between bonds of a tetramer, or the bend of a chain."""
+
+
+@dataclass(frozen=True)
+class PatternClass:
+    """Verdict of :func:`classify` with the numbers it is based on."""
+
+    kind: PatternKind
+    """str: one of "flat", "stripes", "squares", "hexagons", "localized" and
+    "disordered\""""
+    wavelength: float
+    """float: dominant wavelength in units of the grid coordinates"""
+    amplitude: float
+    """float: half the range (max - min) / 2 of the field"""
+    psi4: float
+    """float: mean local four-fold bond order of the spots of sign `spot_sign`"""
+    psi6: float
+    """float: mean local six-fold bond order of the spots of sign `spot_sign`"""
+    stripe_coherence: float
+    """float: gradient-energy weighted coherence of the structure tensor"""
+    coverage: float
+    """float: fraction of the area covered by the pattern"""
+    spot_sign: int
+    """int: +1 if spots are density peaks, -1 if they are cells (holes), 0 if the
+    pattern has no spots (flat, stripes, disordered)"""
+    n_spots: int = 0
+    """int: number of detected spots of sign `spot_sign`"""
+
+    @property
+    def phase(self) -> str | None:
+        """Name of the spot sign: "peaks", "cells" or None (no spots)."""
+        return {1: "peaks", -1: "cells"}.get(self.spot_sign)
+
+
+def _stripe_coherence(spec: _Spectrum, shape, wavelength: float) -> float:
+    """Gradient-energy weighted coherence of the structure tensor."""
+    smoothed = spec.transform * _gauss(spec, SMOOTHING * wavelength)
+    gx = fft.irfft2(1j * spec.kx * smoothed, s=shape)
+    gy = fft.irfft2(1j * spec.ky * smoothed, s=shape)
+    sigma = COHERENCE_WINDOW * wavelength
+    jxx = _smooth(gx * gx, spec, sigma)
+    jyy = _smooth(gy * gy, spec, sigma)
+    jxy = _smooth(gx * gy, spec, sigma)
+    energy = np.sum(jxx + jyy)
+    if energy <= 0:
+        return 0.0
+    return float(np.sum(np.hypot(jxx - jyy, 2 * jxy)) / energy)
+
+
+def _bond_order(points: np.ndarray, box: np.ndarray) -> tuple[float, float]:
+    """Mean local bond-orientational orders psi4 and psi6 of a periodic point set.
+
+    For each point the order is |<exp(i n theta)>| over its n nearest neighbours,
+    which is high inside every grain of a polycrystal whatever the grain orientation.
+    """
+    if len(points) < 7:
+        return 0.0, 0.0
+    tree = cKDTree(np.mod(points, box), boxsize=box)
+    _, idx = tree.query(np.mod(points, box), k=7)
+    result = []
+    for n in (4, 6):
+        d = points[idx[:, 1 : n + 1]] - points[:, None, :]
+        d -= box * np.round(d / box)
+        phase = np.exp(1j * n * np.arctan2(d[..., 1], d[..., 0]))
+        result.append(float(np.mean(np.abs(phase.mean(axis=1)))))
+    return result[0], result[1]
+
+
+def _skewness(data: np.ndarray) -> float:
+    """Sample skewness of the values of `data` (0 for constant data)."""
+    dev = data - data.mean()
+    var = np.mean(dev**2)
+    return float(np.mean(dev**3) / var**1.5) if var > 0 else 0.0
+
+
+def _coverage(data: np.ndarray, spec: _Spectrum, wavelength: float) -> float:
+    """Fraction of the area where the amplitude envelope exceeds its half maximum."""
+    envelope = _smooth(
+        np.abs(data - np.median(data)), spec, ENVELOPE_WINDOW * wavelength
+    )
+    return float(np.mean(envelope >= COVERAGE_LEVEL * envelope.max()))
+
+
+def _spots(
+    data: np.ndarray, spec: _Spectrum, spacing: np.ndarray, wavelength: float
+) -> tuple[int, float, float, int]:
+    """Lattice order of the spots and the sign that forms the better lattice.
+
+    Returns:
+        tuple: sign (+1 maxima, -1 minima), psi4, psi6 and number of spots of that sign
+    """
+    smoothed = fft.irfft2(
+        spec.transform * _gauss(spec, SMOOTHING * wavelength), s=data.shape
+    )
+    size = tuple(
+        max(3, round(SPOT_NEIGHBOURHOOD * wavelength / h) | 1) for h in spacing
+    )
+    level = SPOT_LEVEL * smoothed.std()
+    box = np.array(data.shape) * spacing
+    results = {}
+    for sign in (1, -1):
+        points = _extrema(sign * smoothed, size, level) * spacing
+        results[sign] = (*_bond_order(points, box), len(points))
+    order = {s: max(r[0], r[1]) for s, r in results.items()}
+    # spots are the sharp, isolated extrema, towards which the field is skewed; when
+    # those do not form a lattice, the other sign is taken if it does better
+    sign = 1 if _skewness(data) >= 0 else -1
+    if order[sign] < ORDER_THRESHOLD and order[-sign] > order[sign]:
+        sign = -sign
+    return (sign, *results[sign])
+
+
+def classify(field) -> PatternClass:
+    """Classify the pattern of a field.
+
+    The decision proceeds in steps. A field whose standard deviation is below
+    :data:`FLAT_AMPLITUDE` times ``max(|mean|, 1)`` is "flat". A pattern covering less
+    than :data:`LOCALIZED_COVERAGE` of the area is "localized". A pattern whose
+    structure tensor is coherent (:data:`STRIPE_COHERENCE`) has one orientation
+    locally and is "stripes". Otherwise the local maxima and minima (spots) are
+    detected; the sign whose spots form the better lattice is taken (the skewness
+    decides when both do, as for squares), and the pattern is "hexagons" if the local
+    six-fold order of these spots reaches :data:`ORDER_THRESHOLD` and exceeds the
+    four-fold order, "squares" if the four-fold order reaches it, and "disordered"
+    otherwise. Orders are computed per spot from its nearest neighbours, so
+    polycrystals are classified by the order inside their grains.
+
+    Args:
+        field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
+            Scalar field on a 2-D periodic Cartesian grid, or a 2-D array (spacing 1)
+
+    Returns:
+        :class:`PatternClass`: the kind of pattern and the numbers behind the verdict
+    """
+    data, spacing, _ = _field_data(field)
+    amplitude = float(np.ptp(data)) / 2
+    if _is_flat(data):
+        return PatternClass("flat", np.inf, amplitude, 0.0, 0.0, 0.0, 0.0, 0)
+
+    spec = _spectrum(data, spacing)
+    k_peak = _peak_shell(spec)[2]
+    if k_peak == 0:  # all variation is longer than the box allows for a pattern
+        return PatternClass("disordered", np.inf, amplitude, 0.0, 0.0, 0.0, 1.0, 0)
+    wavelength = 2 * np.pi / k_peak
+    coverage = _coverage(data, spec, wavelength)
+    coherence = _stripe_coherence(spec, data.shape, wavelength)
+    sign, psi4, psi6, n_spots = _spots(data, spec, spacing, wavelength)
+
+    kind: PatternKind
+    if coverage < LOCALIZED_COVERAGE:
+        kind = "localized"
+        sign = 1 if _skewness(data) >= 0 else -1
+    elif coherence >= STRIPE_COHERENCE:
+        kind = "stripes"
+    elif psi6 >= ORDER_THRESHOLD and psi6 > psi4:
+        kind = "hexagons"
+    elif psi4 >= ORDER_THRESHOLD and psi4 > psi6:
+        kind = "squares"
+    else:
+        kind = "disordered"
+    if kind in {"stripes", "disordered"}:
+        sign = 0
+    _logger.debug(
+        "classified as %s: wavelength=%.3g coverage=%.3g coherence=%.3g "
+        "psi4=%.3g psi6=%.3g",
+        kind,
+        wavelength,
+        coverage,
+        coherence,
+        psi4,
+        psi6,
+    )
+    return PatternClass(
+        kind, wavelength, amplitude, psi4, psi6, coherence, coverage, sign, n_spots
+    )
+
+
+__all__ = ["PatternClass", "classify"]

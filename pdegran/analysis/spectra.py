@@ -1,0 +1,317 @@
+"""Spectra of patterns: the structure factor, the dominant wavelength, flatness.
+
+The functions work on any scalar field on a two-dimensional periodic
+:class:`~pde.grids.CartesianGrid` and on plain two-dimensional arrays, which are
+treated as fields on a periodic grid with unit spacing whose cell :math:`i` sits at
+coordinate :math:`i`; a :class:`~pde.FieldCollection` is analysed by its first field
+(:func:`pattern_field`). The smoothing and extremum helpers here are shared by the
+classification and the oscillon finder.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import fft, ndimage
+
+from ..core.fourier import wavevectors
+
+FLAT_AMPLITUDE = 1e-2
+"""float: A field is flat when its standard deviation is below this fraction of
+``max(|mean|, 1)``. It is the onset criterion of the prototype runs (std > 0.1 at mean
+density 10): fresh grid noise (1e-3 around 10, std 6e-5) lies two decades below it and
+saturated patterns (relative std 0.1 to 1) one to two decades above it."""
+
+MIN_REPEATS = 2
+"""int: The dominant wavelength is sought among wavelengths that fit at least this many
+times into the shorter side of the box; longer modulations are the envelope of a
+localized structure or a drift of the mean, not a pattern."""
+
+SMOOTHING = 1 / 8
+"""float: Width of the Gaussian (in wavelengths) applied before extrema and gradients
+are taken. It removes grid-scale noise and breaks plateaus (emptied sites) while it
+damps the pattern's own mode only by a factor exp(-(2 pi / 8)^2 / 2) = 0.73."""
+
+PEAK_POWER_FLOOR = 1e-12
+"""float: The strongest shell among the admissible wave numbers must hold more than
+this fraction of the total power; below it the power there is round-off, and the
+variation lies entirely at wavelengths too long for a pattern (see :data:`MIN_REPEATS`).
+"""
+
+
+@dataclass(frozen=True)
+class StructureFactor:
+    """Radially and angularly resolved power spectrum of a field with its mean removed.
+
+    The power is normalised so that its sum over all modes equals the variance of the
+    field. `power` is summed over shells of width `dk` around the wave numbers `k`,
+    i.e. it is the power per interval of wave number. `angular_power` is the power of
+    the modes in the dominant shell (the bin of `k_peak` and its two neighbours) per
+    direction of the wave vector, folded into [0, pi).
+    """
+
+    k: np.ndarray
+    """:class:`~numpy.ndarray`: centres of the wave-number bins"""
+    power: np.ndarray
+    """:class:`~numpy.ndarray`: radial power S(k) summed over each shell"""
+    angles: np.ndarray
+    """:class:`~numpy.ndarray`: centres of the angle bins in [0, pi)"""
+    angular_power: np.ndarray
+    """:class:`~numpy.ndarray`: power of the dominant shell per angle bin"""
+    k_peak: float
+    """float: power-weighted wave number of the dominant shell"""
+
+    @property
+    def dk(self) -> float:
+        """float: Width of the wave-number bins."""
+        return float(self.k[1] - self.k[0]) if len(self.k) > 1 else float(self.k[0])
+
+    @property
+    def wavelength(self) -> float:
+        """float: Dominant wavelength 2 pi / k_peak (inf for a flat field)."""
+        return 2 * np.pi / self.k_peak if self.k_peak > 0 else np.inf
+
+    @property
+    def peak_angles(self) -> np.ndarray:
+        """:class:`~numpy.ndarray`: Directions of the strongest modes.
+
+        These are the local maxima of `angular_power` that carry at least half the
+        power of the strongest direction, strongest first.
+        """
+        p = self.angular_power
+        is_max = (p >= np.roll(p, 1)) & (p > np.roll(p, -1)) & (p >= p.max() / 2)
+        idx = np.flatnonzero(is_max)
+        return self.angles[idx[np.argsort(p[idx])[::-1]]]
+
+
+def pattern_field(state):
+    """The scalar field that shows the pattern of a state.
+
+    A scalar field (or array) shows itself. A :class:`~pde.FieldCollection` shows its
+    first field: the models keep their pattern there (Re psi for the order-parameter
+    model, the layer's surface at one phase of the subharmonic cycle).
+
+    Args:
+        state: A :class:`~pde.fields.ScalarField`, an array or a
+            :class:`~pde.FieldCollection`
+
+    Returns:
+        the field that :func:`classify` and the figures use
+    """
+    from pde import FieldCollection
+
+    return state[0] if isinstance(state, FieldCollection) else state
+
+
+def _field_data(field) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Return data, grid spacing and coordinate of the first cell of a 2-D field.
+
+    Args:
+        field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
+            A scalar field on a two-dimensional periodic Cartesian grid or a 2-D array
+            (of a :class:`~pde.FieldCollection` its :func:`pattern_field`)
+
+    Returns:
+        tuple: the data (float array), the spacing (2,) and the origin (2,)
+    """
+    field = pattern_field(field)
+    grid = getattr(field, "grid", None)
+    if grid is None:
+        data = np.asarray(field, dtype=float)
+        spacing, origin = np.ones(2), np.zeros(2)
+    else:
+        from pde import CartesianGrid
+
+        if not isinstance(grid, CartesianGrid):
+            name = grid.__class__.__name__
+            msg = f"Field must be defined on a CartesianGrid, not {name}"
+            raise ValueError(msg)
+        if not all(grid.periodic):
+            msg = "Field must be defined on a grid that is periodic along all axes"
+            raise ValueError(msg)
+        data = np.asarray(field.data, dtype=float)
+        spacing = np.asarray(grid.discretization, dtype=float)
+        origin = np.array([b[0] for b in grid.axes_bounds], dtype=float) + spacing / 2
+    if data.ndim != 2:
+        msg = f"Field must be two-dimensional scalar data, got shape {data.shape}"
+        raise ValueError(msg)
+    if min(data.shape) < 4:
+        msg = f"Field needs at least 4 cells along each axis, got shape {data.shape}"
+        raise ValueError(msg)
+    if not np.all(np.isfinite(data)):
+        msg = "Field contains non-finite values"
+        raise ValueError(msg)
+    return data, spacing, origin
+
+
+@dataclass(frozen=True)
+class _Spectrum:
+    """Power of all modes of the half-plane FFT with their wave vectors."""
+
+    power: np.ndarray  # power of each rfft mode, counting its conjugate partner
+    kx: np.ndarray
+    ky: np.ndarray
+    kmag: np.ndarray
+    dk: float
+    k_min: float  # smallest wave number considered a pattern
+    transform: np.ndarray  # rfft2 of the mean-free data
+
+
+def _spectrum(data: np.ndarray, spacing: np.ndarray) -> _Spectrum:
+    """Half-plane power spectrum of mean-free data, normalised to the variance."""
+    nx, ny = data.shape
+    transform = fft.rfft2(data - data.mean())
+    weight = np.full(transform.shape[1], 2.0)
+    weight[0] = 1.0
+    if ny % 2 == 0:
+        weight[-1] = 1.0  # the Nyquist column has no partner either
+    power = np.abs(transform) ** 2 * weight / (nx * ny) ** 2
+    kx, ky = wavevectors(data.shape, spacing, real=True)
+    lengths = np.array(data.shape) * spacing
+    return _Spectrum(
+        power=power,
+        kx=kx,
+        ky=ky,
+        kmag=np.hypot(kx, ky),
+        dk=2 * np.pi / lengths.min(),
+        k_min=MIN_REPEATS * 2 * np.pi / lengths.min(),
+        transform=transform,
+    )
+
+
+def _peak_shell(spec: _Spectrum) -> tuple[np.ndarray, np.ndarray, float]:
+    """Radial spectrum and the power-weighted wave number of its dominant shell.
+
+    Returns:
+        tuple: bin centres, radial power and k_peak (0 if there is no power)
+    """
+    index = np.rint(spec.kmag / spec.dk).astype(int)
+    radial = np.bincount(index.ravel(), spec.power.ravel())
+    k = spec.dk * np.arange(len(radial))
+    candidates = np.where(k >= spec.k_min - spec.dk / 2, radial, 0.0)
+    peak = int(np.argmax(candidates))
+    if candidates[peak] <= PEAK_POWER_FLOOR * radial.sum():  # round-off, not a pattern
+        return k, radial, 0.0
+    shell = (np.abs(index - peak) <= 1) & (spec.kmag >= spec.k_min - spec.dk / 2)
+    w = spec.power[shell]
+    return k, radial, float(np.sum(w * spec.kmag[shell]) / np.sum(w))
+
+
+def structure_factor(field, *, n_angles: int = 36) -> StructureFactor:
+    """Radially and angularly resolved power spectrum of a field.
+
+    Args:
+        field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
+            Scalar field on a 2-D periodic Cartesian grid, or a 2-D array (spacing 1)
+        n_angles (int):
+            Number of angle bins covering [0, pi)
+
+    Returns:
+        :class:`StructureFactor`: the spectrum of the field with its mean removed
+    """
+    if n_angles < 1:
+        msg = f"n_angles must be positive, got {n_angles}"
+        raise ValueError(msg)
+    data, spacing, _ = _field_data(field)
+    spec = _spectrum(data, spacing)
+    k, radial, k_peak = _peak_shell(spec)
+    angles = (np.arange(n_angles) + 0.5) * np.pi / n_angles
+    angular = np.zeros(n_angles)
+    if k_peak > 0:
+        shell = np.abs(spec.kmag - k_peak) <= 1.5 * spec.dk
+        theta = np.mod(np.arctan2(spec.ky, spec.kx), np.pi)
+        bins = np.minimum((theta * n_angles / np.pi).astype(int), n_angles - 1)
+        angular = np.bincount(bins[shell], spec.power[shell], minlength=n_angles)
+    return StructureFactor(
+        k=k, power=radial, angles=angles, angular_power=angular, k_peak=k_peak
+    )
+
+
+def dominant_wavelength(field) -> float:
+    """Dominant wavelength of a pattern.
+
+    The wave number is the power-weighted mean over the modes of the strongest shell of
+    the radial spectrum (the shell and its two neighbours), which resolves it below the
+    bin width. Only wavelengths that fit :data:`MIN_REPEATS` times into the shorter
+    side of the box are considered.
+
+    Args:
+        field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
+            Scalar field on a 2-D periodic Cartesian grid, or a 2-D array (spacing 1)
+
+    Returns:
+        float: 2 pi / k_peak in units of the grid coordinates; inf for a flat field
+    """
+    data, spacing, _ = _field_data(field)
+    k_peak = _peak_shell(_spectrum(data, spacing))[2]
+    return 2 * np.pi / k_peak if k_peak > 0 else np.inf
+
+
+def _is_flat(data: np.ndarray) -> bool:
+    """Whether the standard deviation is below FLAT_AMPLITUDE of max(|mean|, 1)."""
+    return bool(data.std() < FLAT_AMPLITUDE * max(abs(data.mean()), 1.0))
+
+
+def is_flat(field) -> bool:
+    """Whether a field is flat, as :func:`classify` decides it first.
+
+    Its standard deviation is below :data:`FLAT_AMPLITUDE` times ``max(|mean|, 1)``.
+
+    Args:
+        field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
+            Scalar field on a 2-D periodic Cartesian grid, or a 2-D array (spacing 1)
+
+    Returns:
+        bool: True for a flat field
+    """
+    return _is_flat(_field_data(field)[0])
+
+
+def _gauss(spec: _Spectrum, sigma: float) -> np.ndarray:
+    """Fourier-space Gaussian kernel of width `sigma` (grid coordinates)."""
+    return np.exp(-0.5 * (sigma * spec.kmag) ** 2)
+
+
+def _smooth(data: np.ndarray, spec: _Spectrum, sigma: float) -> np.ndarray:
+    """Periodic Gaussian smoothing of `data` on the grid of `spec`."""
+    return fft.irfft2(fft.rfft2(data) * _gauss(spec, sigma), s=data.shape)
+
+
+def _extrema(values: np.ndarray, size: tuple[int, int], level: float) -> np.ndarray:
+    """Positions (m, 2), in cell units, of the local maxima of `values` above `level`.
+
+    Each maximum is refined to sub-cell accuracy by a parabola through it and its two
+    neighbours along each axis, so that bond angles are not quantised by the grid.
+    """
+    is_max = (values == ndimage.maximum_filter(values, size=size, mode="wrap")) & (
+        values > level
+    )
+    labels, n = ndimage.label(is_max)
+    if n == 0:
+        return np.empty((0, 2))
+    # plateaus give several equal maxima next to each other: keep one per group
+    _, first = np.unique(labels.ravel(), return_index=True)
+    cells = np.array(np.unravel_index(first[1:], values.shape))
+    positions = cells.astype(float)
+    centre = values[cells[0], cells[1]]
+    for axis, length in enumerate(values.shape):
+        shift = np.zeros((2, 1), dtype=int)
+        shift[axis] = 1
+        up = (cells + shift) % np.array(values.shape)[:, None]
+        down = (cells - shift) % np.array(values.shape)[:, None]
+        v_up, v_down = values[up[0], up[1]], values[down[0], down[1]]
+        curvature = v_up + v_down - 2 * centre
+        safe = np.where(curvature < 0, curvature, -1.0)
+        offset = np.where(curvature < 0, (v_down - v_up) / (2 * safe), 0.0)
+        positions[axis] = np.mod(positions[axis] + np.clip(offset, -0.5, 0.5), length)
+    return positions.T
+
+
+__all__ = [
+    "StructureFactor",
+    "dominant_wavelength",
+    "is_flat",
+    "pattern_field",
+    "structure_factor",
+]
