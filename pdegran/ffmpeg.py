@@ -100,7 +100,7 @@ def provide_ffmpeg() -> str | None:
     """Put the wheel's ffmpeg on the PATH unless an ffmpeg is found there already.
 
     The link to the binary lives in a folder of the user's cache (see
-    :func:`_link_folder`); the folder goes first on the PATH of this process (and so
+    ``_link_folder``); the folder goes first on the PATH of this process (and so
     of the processes it starts).
 
     Returns:

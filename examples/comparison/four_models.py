@@ -1,4 +1,5 @@
 """Four pattern-forming models side by side, measured by the same trackers.
+========================================================================
 
 The Ko-Jeong-Moon map (:class:`~pdegran.GranularPDE`), the continuum coupled map
 (:class:`~pdegran.CoupledMapPDE`), the order-parameter model

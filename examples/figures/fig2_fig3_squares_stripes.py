@@ -1,4 +1,5 @@
 """Figs. 2 and 3: f/2 squares at high mobility, stripes at low mobility.
+=====================================================================
 
 Squares (alpha = 3, eps = -3) and stripes (alpha = 11, eps = +3) grow from the paper's
 noisy flat layer (sigma_0 = 10, noise 1e-3, R = 6, D t_d = 3.65, c = 0.7). A 96 x 96

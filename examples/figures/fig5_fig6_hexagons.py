@@ -1,4 +1,5 @@
 """Figs. 5 and 6: hexagons from alternating high and low mobility.
+===============================================================
 
 The step from t = n to n + 1 applies conditions[n % 2]: (alpha, eps) = (5, -3) at even
 n, (5, +3) at odd n. The state after the eps = -3 step is the peak phase (isolated

@@ -1,4 +1,5 @@
 """Figs. 7 and 8: a localized hexagonal structure, and its growth by nucleation.
+=============================================================================
 
 In the hysteresis band of the alternating conditions (alpha = 1.1 for eps = -3 and
 eps = +3) flat and hexagons coexist. The scene "localized-hexagons" cuts a patch from

@@ -1,4 +1,5 @@
 """Oscillons, a dipole and a triangular tetramer, and how they grow past their limit.
+==================================================================================
 
 The scenes "oscillon", "dipole" and "tetramer" (found by
 ``benchmarks/oscillon_search.py``) are localized period-2 structures: each oscillon is

@@ -1,4 +1,5 @@
 """First simulation: f/2 squares from a flat layer (the paper's Fig. 2a).
+======================================================================
 
 Runs the map at alpha = 3, epsilon = -3 on the paper's 128 x 128 grid for 100
 collisions (about a second) and writes the shadowgraph to ``squares.png``.

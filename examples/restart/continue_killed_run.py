@@ -1,4 +1,5 @@
 """Continue a run whose process was killed, from the frames it stored.
+===================================================================
 
 Run it, stop it any way you like (Ctrl-C, ``kill -9``, a lost session) and run it
 again: it continues after the last frame that ``run.h5`` holds and ends exactly as an

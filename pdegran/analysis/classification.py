@@ -72,7 +72,7 @@ they are all kept, while noise wiggles in flat regions are dropped."""
 ORDER_THRESHOLD = 0.65
 """float: A spot set forms a lattice when its mean local bond-orientational order
 (psi4 or psi6, whichever is larger) reaches this value. For n bonds in random
-directions the expected |<exp(i n theta)>| is sqrt(pi / (4 n)) = 0.36 (n = 6) and 0.44
+directions the expected ``|<exp(i n theta)>|`` is sqrt(pi / (4 n)) = 0.36 (n = 6) and 0.44
 (n = 4); the extrema of band-limited isotropic noise (many modes) score 0.49 on average
 and 0.61 at the 99th percentile, while lattices with grain boundaries and dislocations
 from real runs score 0.67 to 0.95 and perfect lattices 1."""
@@ -116,7 +116,7 @@ class PatternClass:
 
     @property
     def phase(self) -> str | None:
-        """Name of the spot sign: "peaks", "cells" or None (no spots)."""
+        """str or None: the name of the spot sign, "peaks", "cells" or None (no spots)"""
         return {1: "peaks", -1: "cells"}.get(self.spot_sign)
 
 
@@ -138,7 +138,7 @@ def _stripe_coherence(spec: _Spectrum, shape, wavelength: float) -> float:
 def _bond_order(points: np.ndarray, box: np.ndarray) -> tuple[float, float]:
     """Mean local bond-orientational orders psi4 and psi6 of a periodic point set.
 
-    For each point the order is |<exp(i n theta)>| over its n nearest neighbours,
+    For each point the order is ``|<exp(i n theta)>|`` over its n nearest neighbours,
     which is high inside every grain of a polycrystal whatever the grain orientation.
     """
     if len(points) < 7:

@@ -64,7 +64,7 @@ FIELD_LABELS = ("Re psi", "Im psi", "rho")
 """tuple: labels of the fields of the state, in order"""
 
 SMALL_PECLET = 1e-4
-"""float: below this |x| the Bernoulli function x / (e^x - 1) is taken from its Taylor
+"""float: below this ``|x|`` the Bernoulli function x / (e^x - 1) is taken from its Taylor
 series 1 - x/2 + x^2/12, whose error (x^4 / 720) is below round-off there, while the
 quotient would lose digits to cancellation"""
 
@@ -138,13 +138,13 @@ def _bernoulli_numpy(x: np.ndarray) -> np.ndarray:
 def mass_rate_numpy(
     rho: np.ndarray, amp2: np.ndarray, dx: float, alpha: float, beta: float
 ) -> np.ndarray:
-    """The discretised mass rate, alpha div(rho grad |psi|^2) + beta lap rho.
+    """The discretised mass rate, ``alpha div(rho grad |psi|^2) + beta lap rho``.
 
     The readable twin of the mass part of :func:`evolution_rate_compiled`.
 
     Args:
         rho (:class:`~numpy.ndarray`): Mass on a periodic 2-D grid
-        amp2 (:class:`~numpy.ndarray`): |psi|^2 on the same grid
+        amp2 (:class:`~numpy.ndarray`): ``|psi|^2`` on the same grid
         dx (float): Grid spacing
         alpha, beta (float): Mobility and mass diffusivity (beta > 0)
 
@@ -402,7 +402,7 @@ class OrderParameterPDE(PDEBase):
         The decaying modes of the linearisation (psi and rho) must stay bounded,
         :math:`|R(\\lambda\\, dt)| \\le 1` with the scheme's stability function R; modes
         that grow physically are left out. Saturated patterns add damping through
-        |psi|^2 and rho and were measured to allow about the same dt (README).
+        :math:`|\\psi|^2` and rho and were measured to allow about the same dt (README).
 
         Args:
             grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
@@ -441,7 +441,7 @@ def laplacian_eigenvalues(grid) -> np.ndarray:
 
 
 def _rk4_limit(eigenvalues: np.ndarray) -> float:
-    """The largest dt with |R(lambda dt)| <= 1 for RK4, R(z) = sum z^n / n!, n <= 4."""
+    """The largest dt with ``|R(lambda dt)| <= 1`` for RK4, R(z) = sum z^n / n!, n <= 4."""
 
     def stable(dt: np.ndarray) -> np.ndarray:
         z = eigenvalues * dt

@@ -20,9 +20,9 @@ if TYPE_CHECKING:
 
 
 class SpectralFilter:
-    """Multiply the Fourier transform of periodic 2-D data by f(|k|^2).
+    """Multiply the Fourier transform of periodic 2-D data by :math:`f(|k|^2)`.
 
-    The factor is real and depends on |k| only, so the filter is isotropic and maps
+    The factor is real and depends on :math:`|k|` only, so the filter is isotropic and maps
     real data to real data; it conserves the mean when f(0) = 1.
     """
 
@@ -36,7 +36,7 @@ class SpectralFilter:
         Args:
             shape (tuple): Number of grid points (n0, n1) along axes 0 and 1
             dx (float): Grid spacing
-            factor (callable): f(k2), evaluated on an array of |k|^2
+            factor (callable): f(k2), evaluated on an array of :math:`|k|^2`
         """
         self.shape = tuple(shape)
         self.factor = np.asarray(factor(wavenumbers_squared(self.shape, dx)), float)

@@ -79,8 +79,8 @@ class RunDirectory:
             "complete" (the resumed run had finished)
 
         Raises:
-            ValueError: if the directory holds a run that may not be touched, or one
-            with other settings than a resumed run
+            ValueError: If the directory holds a run that may not be touched, or
+                one with other settings than a resumed run
         """
         if self.path.exists() and not self.path.is_dir():
             msg = f"The output {self.path} is not a directory"

@@ -142,7 +142,7 @@ class SceneBase(ABC):
     seed: int = 0
     """int: seed of the initial noise"""
     initial: Any = field(default_factory=NoisyFlat)
-    """initial condition: an object with ``make(grid, seed) -> field``"""
+    """object: the initial condition, an object with ``make(grid, seed) -> field``"""
     expected: str = "flat"
     """str: the kind :func:`~pdegran.analysis.classify` gives for the final state"""
     grows: bool = False

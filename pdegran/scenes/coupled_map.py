@@ -27,7 +27,7 @@ class CoupledMapScene(SceneBase):
     spacing: float = 0.5
     """float: grid spacing dx, in units of the filter's width"""
     initial: Any = field(default_factory=lambda: NoisyFlat(mean=2.0, noise=1e-3))
-    """initial condition: by default noise of 1e-3 about xi = 2; the scenes start
+    """object: the initial condition, by default noise of 1e-3 about xi = 2; the scenes start
     about the flat state 1 + sqrt(2 ln r) instead, since a mean away from it excites
     the uniform mode, which doubles its period first for r > e^(1/2)"""
 

@@ -6,7 +6,7 @@ below the scheme's limit for the flat state
 (:meth:`~pdegran.OrderParameterPDE.stable_dt`). Parameters were found from the linear
 threshold of the flat state (:meth:`~pdegran.OrderParameterPDE.threshold`) and by
 running the model; the papers' values could not be read. The mobility enters through
-kappa = alpha rho0 / beta: the amplitude equations with rho slaved to |psi|^2 give
+kappa = alpha rho0 / beta: the amplitude equations with rho slaved to ``|psi|^2`` give
 stripes for kappa < 1, squares for 1 < kappa < 1.8 and a subcritical onset (hysteresis,
 oscillons) for kappa > 3 (README). Grids with dx = pi / 3 hold six points per
 wavelength 2 pi.
@@ -86,7 +86,7 @@ class OrderParameterScene(SceneBase):
     spacing: float = math.pi / 3
     """float: grid spacing dx"""
     initial: Any = field(default_factory=NoisyAmplitude)
-    """initial condition: an object with ``make(grid, seed, rho0=...) -> state``"""
+    """object: the initial condition, an object with ``make(grid, seed, rho0=...) -> state``"""
 
     settable: ClassVar[frozenset[str]] = SceneBase.settable | {
         "gamma",

@@ -96,7 +96,7 @@ class LocalizedStructureTracker(TrackedSeries, TrackerBase):
     (:func:`~pdegran.analysis.period`). With `stop` it ends the run once the
     structure decayed (no oscillon left) or invaded the domain (coverage at least
     :data:`~pdegran.analysis.LOCALIZED_COVERAGE` at :data:`INVASION_CHECKS`
-    censuses in a row). :meth:`outcome` says what the seed became; :attr:`states`
+    censuses in a row). :meth:`outcome` says what the seed became; ``states``
     keeps the two states of the last census. A seed is rarely a pattern (by the
     measure of ``classify`` a broad bump covers the whole domain), so start the
     interrupts after it, e.g. ``pde.ConstantInterrupts(100, t_start=100)``.

@@ -53,12 +53,12 @@ class FlatOnset:
 
     @property
     def wavenumber(self) -> float:
-        """float: |k| of the critical mode"""
+        """float: ``|k|`` of the critical mode"""
         return float(np.hypot(*self.wavevector))
 
     @property
     def wavelength(self) -> float:
-        """float: 2 pi / |k| of the critical mode"""
+        """float: ``2 pi / |k|`` of the critical mode"""
         return 2 * np.pi / self.wavenumber
 
 

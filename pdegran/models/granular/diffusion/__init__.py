@@ -1,16 +1,16 @@
 """The second stage of the map: diffusion over the time t_d, by several methods.
 
-===================  ==================================================================
-diffusion_method     what it is
-===================  ==================================================================
-``"spectral"``       exact for the continuum equation: :math:`e^{-D t_d k^2}` (default)
-``"spectral-fd"``    exact for py-pde's finite-difference Laplacian on this grid
-``"euler"``          py-pde's explicit Euler, `diffusion_steps` substeps
-``"runge-kutta"``    py-pde's classical RK4 (Runge-Kutta-Fehlberg when adaptive)
-``"implicit"``       py-pde's implicit Euler (fixed-point iteration per substep)
-``"crank-nicolson"`` py-pde's Crank-Nicolson (fixed-point iteration per substep)
-``"scipy"``          py-pde's ScipySolver (:func:`scipy.integrate.solve_ivp`, BDF)
-===================  ==================================================================
+====================  =================================================================
+diffusion_method      what it is
+====================  =================================================================
+``"spectral"``        exact for the continuum equation: :math:`e^{-D t_d k^2}` (default)
+``"spectral-fd"``     exact for py-pde's finite-difference Laplacian on this grid
+``"euler"``           py-pde's explicit Euler, `diffusion_steps` substeps
+``"runge-kutta"``     py-pde's classical RK4 (Runge-Kutta-Fehlberg when adaptive)
+``"implicit"``        py-pde's implicit Euler (fixed-point iteration per substep)
+``"crank-nicolson"``  py-pde's Crank-Nicolson (fixed-point iteration per substep)
+``"scipy"``           py-pde's ScipySolver (:func:`scipy.integrate.solve_ivp`, BDF)
+====================  =================================================================
 
 ================  =====================================================================
 module            what it holds

@@ -94,7 +94,7 @@ class SolverDiffusion(DiffusionMethod):
 
     @functools.cached_property
     def stiffest(self) -> float:
-        """float: max |lambda| of py-pde's Laplacian on this grid"""
+        """float: ``max |lambda|`` of py-pde's Laplacian on this grid"""
         return stiffest_eigenvalue(self.shape, self.dx)
 
     @property

@@ -7,7 +7,7 @@ band-limited fields), ``"spectral-fd"`` with the symbol of py-pde's finite-diffe
 Laplacian on this grid (the exact solution of the semi-discrete equation that py-pde's
 solvers integrate, so that their error against it is their time-stepping error
 alone). Both conserve the mean exactly in exact arithmetic and cost two FFTs, which
-run compiled (:mod:`._spectral_kernel`, rocket-fft) in the density's type.
+run compiled (``_spectral_kernel``, rocket-fft) in the density's type.
 """
 
 from __future__ import annotations

@@ -117,7 +117,7 @@ def _symbol(shape: tuple[int, int], dx: float, settings: tuple) -> np.ndarray:
 
 
 def stiffest_eigenvalue(shape: tuple[int, int], dx: float) -> float:
-    """The largest magnitude of the Laplacian's eigenvalues, max |lambda| (> 0)."""
+    """The largest magnitude of the Laplacian's eigenvalues, ``max |lambda|`` (> 0)."""
     return float(-laplacian_symbol(shape, dx).min())
 
 
