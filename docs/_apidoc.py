@@ -41,7 +41,7 @@ def _documented_data(module: ModuleType) -> set[str]:
     """Module-level names that carry a docstring (``#:`` or one below them)."""
     try:
         docs = ModuleAnalyzer.for_module(module.__name__).find_attr_docs()
-    except Exception:  # noqa: BLE001 - no source, no documented data
+    except Exception:  # no source, no documented data
         return set()
     return {name for (scope, name) in docs if scope == ""}
 
@@ -51,8 +51,8 @@ def build(package: str) -> tuple[dict[str, list[tuple[str, str]]], dict[str, str
 
     Returns:
         tuple: ``{module: [(name, kind)]}`` (kind: the autodoc directive, "class",
-        "exception", "function" or "data") and ``{path: documented path}`` for every path
-        under which a documented object can be reached
+        "exception", "function" or "data") and ``{path: documented path}`` for
+        every path under which a documented object can be reached
     """
     modules = _modules(package)
     module_names = {module.__name__ for module in modules}
@@ -98,9 +98,13 @@ def build(package: str) -> tuple[dict[str, list[tuple[str, str]]], dict[str, str
         home = f"{home_module}.{home_name}"
         for module_name, name in places:
             aliases[f"{module_name}.{name}"] = home
-        canonical = f"{getattr(obj, '__module__', '')}.{getattr(obj, '__qualname__', '')}"
+        canonical = ".".join(
+            (getattr(obj, "__module__", ""), getattr(obj, "__qualname__", ""))
+        )
         aliases.setdefault(canonical, home)
     for module in modules:  # in the order of the source, as autodoc lists them
+        if module.__name__ in shadowed(modules):
+            members.setdefault(module.__name__, [])
         order = list(vars(module))
         members[module.__name__].sort(key=lambda member: order.index(member[0]))
     return members, aliases
@@ -122,6 +126,19 @@ def _rank(place: tuple[str, str], obj) -> tuple:
 def _data_key(modules: list[ModuleType], name: str, obj) -> int:
     """One key for a constant under `name`, wherever it is re-exported."""
     return hash(("data", name, id(obj)))
+
+
+def shadowed(modules: list[ModuleType]) -> set[str]:
+    """Modules whose path is also an attribute of their package (a re-exported
+    function of the same name, as ``pdegran.analysis.period``): autosummary would
+    document the attribute, so their package's page documents them instead."""
+    names = set()
+    for module in modules:
+        parent, _, last = module.__name__.rpartition(".")
+        package = importlib.import_module(parent) if parent else None
+        if package is not None and getattr(package, last, module) is not module:
+            names.add(module.__name__)
+    return names
 
 
 def resolve_alias(aliases: dict[str, str]):

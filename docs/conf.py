@@ -19,14 +19,14 @@ sys.path.insert(0, str(DOCS))  # _gallery.py
 os.environ.setdefault("MPLBACKEND", "agg")
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")  # 2 shared cores: one thread each
 
-import pdegran  # noqa: E402
-
-from _apidoc import build, resolve_alias  # noqa: E402
+from _apidoc import _modules, build, resolve_alias, shadowed  # noqa: E402
 from _gallery import PNGScraper, reset_example_dir  # noqa: E402
+
+import pdegran  # noqa: E402
 
 project = "pdegran"
 author = "the pdegran developers"
-copyright = "2025–2026, the pdegran developers"  # noqa: A001
+copyright = "2025-2026, the pdegran developers"
 release = pdegran.__version__
 version = ".".join(release.split(".")[:2])
 
@@ -54,7 +54,10 @@ myst_heading_anchors = 3  # "[text](page.md#a-heading)" links resolve
 autosummary_generate = True
 autosummary_imported_members = False
 DOCUMENTED, ALIASES = build("pdegran")  # each object once, where users import it
-autosummary_context = {"documented": DOCUMENTED}
+autosummary_context = {
+    "documented": DOCUMENTED,
+    "shadowed": shadowed(_modules("pdegran")),
+}
 autodoc_default_options = {"show-inheritance": True}
 autodoc_member_order = "bysource"
 autodoc_typehints = "description"
@@ -71,10 +74,13 @@ nitpick_ignore_regex = [
     # py-pde: grids, fields, PDEs, solvers, trackers, storages
     ("py:.*", r"pde(\..*)?"),
     # NumPy, SciPy, matplotlib, numba, Dask, h5py, tqdm, ffmpeg-python
-    ("py:.*", r"(numpy|np|scipy|matplotlib|mpl|numba|dask|distributed|h5py)(\..*)?"),
-    ("py:.*", r"(tqdm|ffmpeg|imageio_ffmpeg)(\..*)?"),
+    ("py:.*", r"(numpy|np|scipy|matplotlib|mpl|numba|dask|distributed)(\..*)?"),
+    ("py:.*", r"(h5py|tqdm|ffmpeg|imageio_ffmpeg)(\..*)?"),
     # the standard library (no inventory of Python's docs either)
-    ("py:.*", r"(pathlib|collections|typing|argparse|enum|dataclasses|abc|json)(\..*)?"),
+    (
+        "py:.*",
+        r"(pathlib|collections|typing|argparse|enum|dataclasses|abc|json)(\..*)?",
+    ),
     ("py:.*", r"(os|io|subprocess|contextlib|concurrent|importlib|logging)(\..*)?"),
     (
         "py:.*",

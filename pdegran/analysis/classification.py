@@ -72,10 +72,10 @@ they are all kept, while noise wiggles in flat regions are dropped."""
 ORDER_THRESHOLD = 0.65
 """float: A spot set forms a lattice when its mean local bond-orientational order
 (psi4 or psi6, whichever is larger) reaches this value. For n bonds in random
-directions the expected ``|<exp(i n theta)>|`` is sqrt(pi / (4 n)) = 0.36 (n = 6) and 0.44
-(n = 4); the extrema of band-limited isotropic noise (many modes) score 0.49 on average
-and 0.61 at the 99th percentile, while lattices with grain boundaries and dislocations
-from real runs score 0.67 to 0.95 and perfect lattices 1."""
+directions the expected ``|<exp(i n theta)>|`` is sqrt(pi / (4 n)) = 0.36 (n = 6) and
+0.44 (n = 4); the extrema of band-limited isotropic noise (many modes) score 0.49 on
+average and 0.61 at the 99th percentile, while lattices with grain boundaries and
+dislocations from real runs score 0.67 to 0.95 and perfect lattices 1."""
 
 STRIPE_COHERENCE = 0.6
 """float: A pattern is striped when the gradient-energy weighted coherence of the
@@ -116,7 +116,8 @@ class PatternClass:
 
     @property
     def phase(self) -> str | None:
-        """str or None: the name of the spot sign, "peaks", "cells" or None (no spots)"""
+        """str or None: the name of the spot sign, "peaks", "cells" or None (no
+        spots)"""
         return {1: "peaks", -1: "cells"}.get(self.spot_sign)
 
 

@@ -64,9 +64,9 @@ FIELD_LABELS = ("Re psi", "Im psi", "rho")
 """tuple: labels of the fields of the state, in order"""
 
 SMALL_PECLET = 1e-4
-"""float: below this ``|x|`` the Bernoulli function x / (e^x - 1) is taken from its Taylor
-series 1 - x/2 + x^2/12, whose error (x^4 / 720) is below round-off there, while the
-quotient would lose digits to cancellation"""
+"""float: below this ``|x|`` the Bernoulli function x / (e^x - 1) is taken from its
+Taylor series 1 - x/2 + x^2/12, whose error (x^4 / 720) is below round-off there, while
+the quotient would lose digits to cancellation"""
 
 
 # --- the discretised right-hand side: a compiled kernel and its NumPy twin ---------
@@ -441,7 +441,8 @@ def laplacian_eigenvalues(grid) -> np.ndarray:
 
 
 def _rk4_limit(eigenvalues: np.ndarray) -> float:
-    """The largest dt with ``|R(lambda dt)| <= 1`` for RK4, R(z) = sum z^n / n!, n <= 4."""
+    """The largest dt with ``|R(lambda dt)| <= 1`` for RK4, R(z) = sum z^n / n!,
+    n <= 4."""
 
     def stable(dt: np.ndarray) -> np.ndarray:
         z = eigenvalues * dt

@@ -22,8 +22,8 @@ if TYPE_CHECKING:
 class SpectralFilter:
     """Multiply the Fourier transform of periodic 2-D data by :math:`f(|k|^2)`.
 
-    The factor is real and depends on :math:`|k|` only, so the filter is isotropic and maps
-    real data to real data; it conserves the mean when f(0) = 1.
+    The factor is real and depends on :math:`|k|` only, so the filter is isotropic and
+    maps real data to real data; it conserves the mean when f(0) = 1.
     """
 
     def __init__(

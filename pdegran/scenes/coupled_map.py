@@ -27,9 +27,9 @@ class CoupledMapScene(SceneBase):
     spacing: float = 0.5
     """float: grid spacing dx, in units of the filter's width"""
     initial: Any = field(default_factory=lambda: NoisyFlat(mean=2.0, noise=1e-3))
-    """object: the initial condition, by default noise of 1e-3 about xi = 2; the scenes start
-    about the flat state 1 + sqrt(2 ln r) instead, since a mean away from it excites
-    the uniform mode, which doubles its period first for r > e^(1/2)"""
+    """object: the initial condition, by default noise of 1e-3 about xi = 2; the scenes
+    start about the flat state 1 + sqrt(2 ln r) instead, since a mean away from it
+    excites the uniform mode, which doubles its period first for r > e^(1/2)"""
 
     settable: ClassVar[frozenset[str]] = SceneBase.settable | {"beta"}
     field_bounds: ClassVar[dict[str, dict[str, Any]]] = SceneBase.field_bounds | {

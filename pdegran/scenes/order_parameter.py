@@ -86,7 +86,8 @@ class OrderParameterScene(SceneBase):
     spacing: float = math.pi / 3
     """float: grid spacing dx"""
     initial: Any = field(default_factory=NoisyAmplitude)
-    """object: the initial condition, an object with ``make(grid, seed, rho0=...) -> state``"""
+    """object: the initial condition, an object with
+    ``make(grid, seed, rho0=...) -> state``"""
 
     settable: ClassVar[frozenset[str]] = SceneBase.settable | {
         "gamma",
