@@ -40,6 +40,10 @@ class PNGScraper:
         return figure_rst(images, gallery_conf["src_dir"])
 
 
+png_scraper = PNGScraper()
+"""PNGScraper: the instance the configuration names (by name, so Sphinx can cache it)"""
+
+
 def reset_example_dir(gallery_conf, fname, when=None) -> None:
     """Before an example: note its folder's files; after it: remove the new ones."""
     if fname is None:  # entering a folder of examples

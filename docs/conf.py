@@ -14,13 +14,12 @@ from pathlib import Path
 
 DOCS = Path(__file__).resolve().parent
 ROOT = DOCS.parent
-sys.path.insert(0, str(DOCS))  # _gallery.py
+sys.path.insert(0, str(DOCS))  # _apidoc.py, _gallery.py
 
 os.environ.setdefault("MPLBACKEND", "agg")
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")  # 2 shared cores: one thread each
 
 from _apidoc import _modules, build, resolve_alias, shadowed  # noqa: E402
-from _gallery import PNGScraper, reset_example_dir  # noqa: E402
 
 import pdegran  # noqa: E402
 
@@ -111,8 +110,8 @@ sphinx_gallery_conf = {
     # scripts that make movies or run long (movie*.py, *_slow.py) are left out
     "filename_pattern": r"/(?!four_models)[^/]+\.py$",
     "ignore_pattern": r"(__init__|movie[^/]*|[^/]*_slow)\.py$",
-    "image_scrapers": ("matplotlib", PNGScraper()),
-    "reset_modules": ("matplotlib", reset_example_dir),
+    "image_scrapers": ("matplotlib", "_gallery.png_scraper"),
+    "reset_modules": ("matplotlib", "_gallery.reset_example_dir"),
     "reset_modules_order": "both",
     "within_subsection_order": "FileNameSortKey",
     "download_all_examples": False,
