@@ -17,6 +17,7 @@ MOVED = {
     "pdegran.checkpoint": "pdegran.trackers.checkpoint",
     "pdegran.rundir": "pdegran.runs.directory",
     "pdegran.runner": "pdegran.runs.runner",
+    "pdegran.scenes.seeds": "pdegran.scenes.initial",
     "pdegran.solver": "pdegran.core.solver",
     "pdegran.storage": "pdegran.core.storage",
     "pdegran.validation": "pdegran.core.validation",

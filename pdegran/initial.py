@@ -7,17 +7,54 @@ from typing import TYPE_CHECKING
 import numpy as np
 from pde import ScalarField
 
+from . import paper
 from .core.validation import check_dtype, check_finite_number, check_grid
 
 if TYPE_CHECKING:
     from numpy.typing import DTypeLike
 
 
+def noisy_flat(
+    grid,
+    *,
+    mean: float,
+    noise: float,
+    seed: int | None = None,
+    rng: np.random.Generator | None = None,
+    label: str | None = None,
+    dtype: DTypeLike = np.float64,
+) -> ScalarField:
+    """A uniform field with uniform deviations in [-noise, noise] (any real mean).
+
+    Args:
+        grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+        mean (float): The uniform value
+        noise (float): Half-width of the deviations (>= 0)
+        seed (int, optional): Seed of a new random generator
+        rng (:class:`~numpy.random.Generator`, optional): Generator to use instead
+        label (str, optional): The field's label
+        dtype: float64 or float32; the noise is drawn in float64 and rounded
+
+    Returns:
+        :class:`~pde.fields.ScalarField`: the field
+    """
+    check_grid(grid)
+    mean = check_finite_number(mean, "mean")
+    noise = check_finite_number(noise, "noise", minimum=0)
+    if rng is None:
+        rng = np.random.default_rng(seed)
+    elif seed is not None:
+        msg = "Give seed or rng, not both"
+        raise ValueError(msg)
+    data = mean + rng.uniform(-noise, noise, size=grid.shape)
+    return ScalarField(grid, data, label=label, dtype=check_dtype(dtype))
+
+
 def initial_state(
     grid,
     *,
-    mean: float = 10.0,
-    noise: float = 1e-3,
+    mean: float = paper.MEAN_DENSITY,
+    noise: float = paper.NOISE,
     seed: int | None = None,
     rng: np.random.Generator | None = None,
     dtype: DTypeLike = np.float64,
@@ -40,19 +77,14 @@ def initial_state(
     Returns:
         :class:`~pde.fields.ScalarField`: the density
     """
-    check_grid(grid)
     mean = check_finite_number(mean, "mean", minimum=0)
     noise = check_finite_number(noise, "noise", minimum=0)
     if noise > mean:
         msg = f"noise={noise} larger than mean={mean} would make densities negative"
         raise ValueError(msg)
-    if rng is None:
-        rng = np.random.default_rng(seed)
-    elif seed is not None:
-        msg = "Give seed or rng, not both"
-        raise ValueError(msg)
-    data = mean + rng.uniform(-noise, noise, size=grid.shape)
-    return ScalarField(grid, data, label="density", dtype=check_dtype(dtype))
+    return noisy_flat(
+        grid, mean=mean, noise=noise, seed=seed, rng=rng, label="density", dtype=dtype
+    )
 
 
 def periodic_distance(grid, center=None) -> np.ndarray:

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from pde import CartesianGrid
@@ -96,7 +98,8 @@ def check_dtype(dtype) -> np.dtype:
         resolved = None
     # not `None in DENSITY_DTYPES`: NumPy compares None equal to float64
     if resolved is None or resolved not in DENSITY_DTYPES:
-        msg = f"The density must be float64 or float32, not {dtype}"
+        name = dtype if resolved is None else resolved.name
+        msg = f"The density must be float64 or float32, not {name}"
         raise ValueError(msg)
     return resolved
 
@@ -155,3 +158,50 @@ def check_real_field(data: np.ndarray, name: str) -> np.ndarray:
         msg = f"{name} contains non-finite values (nan or inf)"
         raise ValueError(msg)
     return data.astype(float, copy=False)
+
+
+OptionCheck = Callable[[Any, str], Any]
+"""A check of a named option: ``check(value, name) -> value``."""
+
+
+def positive_number(value: Any, name: str) -> float:
+    """Check an option that must be a finite number > 0."""
+    return check_finite_number(value, name, minimum=0, strict=True)
+
+
+def positive_count(value: Any, name: str) -> int:
+    """Check an option that must be a whole number >= 1."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        msg = f"{name} must be a whole number >= 1, not {value!r}"
+        raise ValueError(msg)
+    return int(value)
+
+
+def fraction(value: Any, name: str) -> float:
+    """Check an option that must be a number in [0, 1)."""
+    number = check_finite_number(value, name, minimum=0)
+    if number >= 1:
+        msg = f"{name} must be in [0, 1), not {value!r}"
+        raise ValueError(msg)
+    return number
+
+
+def flag(value: Any, name: str) -> bool:
+    """Check an option that must be True or False."""
+    if not isinstance(value, (bool, np.bool_)):
+        msg = f"{name} must be True or False, not {value!r}"
+        raise ValueError(msg)
+    return bool(value)
+
+
+def one_of(*choices: str) -> OptionCheck:
+    """A check that an option is one of `choices`."""
+
+    def check(value: Any, name: str) -> str:
+        if value not in choices:
+            names = ", ".join(repr(choice) for choice in choices)
+            msg = f"{name} must be one of {names}, not {value!r}"
+            raise ValueError(msg)
+        return value
+
+    return check

@@ -14,8 +14,10 @@ import dataclasses
 import math
 from abc import abstractmethod
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
+import numpy as np
 from pde import PDEBase
 from pde.solvers import registered_solvers
 
@@ -24,7 +26,7 @@ from ..core.validation import check_finite_number
 if TYPE_CHECKING:
     from collections.abc import Callable
 
-    import numpy as np
+    from pde import CartesianGrid
     from pde.fields.base import FieldBase
 
 
@@ -133,12 +135,122 @@ class MapCondition:
         return dataclasses.asdict(self)
 
 
-class MapPDE(PDEBase):
+@dataclass(frozen=True)
+class Onset:
+    """Where the flat state of a model first becomes unstable, as its parameter grows.
+
+    The critical mode is one of the wave vectors at which the growth (factor or rate,
+    see :meth:`PatternModel.linear_growth`) first crosses the stability limit.
+    """
+
+    parameter: str
+    """str: the name of the control parameter (e.g. "alpha", "r", "gamma")"""
+    value: float
+    """float: its critical value"""
+    wavevector: tuple[float, float]
+    """tuple: one critical wave vector (k along axis 0, k along axis 1)"""
+
+    @property
+    def wavenumber(self) -> float:
+        """float: |k| of the critical mode"""
+        return float(np.hypot(*self.wavevector))
+
+    @property
+    def wavelength(self) -> float:
+        """float: 2 pi / |k| of the critical mode (inf for the uniform mode)"""
+        k = self.wavenumber
+        return 2 * np.pi / k if k > 0 else math.inf
+
+
+class PatternModel:
+    """The interface every model of pdegran offers, whatever its kind of time.
+
+    A model checks a state before anything runs (:meth:`check_state`), builds its
+    noisy flat state (:meth:`initial_state`) and states the linear stability of that
+    flat state: the growth of every Fourier mode of a grid (:meth:`linear_growth`), the
+    parameter value at which the flat state first becomes unstable
+    (:meth:`flat_onset`) and the wave number that then grows
+    (:meth:`critical_wavenumber`). Arrays and wave vectors are in py-pde's axis order
+    (axis 0 is x; :func:`~pdegran.core.fourier.wavevectors`). For a map,
+    :attr:`growth_kind` is ``"factor"``: each step multiplies a mode by the returned
+    value, and the flat state is unstable where its modulus exceeds 1 (a factor
+    below -1 gives a period-2 pattern). A continuous-time model returns the growth
+    ``"rate"``: unstable where it is positive.
+    """
+
+    growth_kind: ClassVar[str] = "factor"
+    """str: "factor" (per step, maps) or "rate" (per unit time, continuous models)"""
+
+    @abstractmethod
+    def check_state(self, state: FieldBase) -> None:
+        """Check that the model can advance `state`; raise :class:`ValueError` if not.
+
+        Args:
+            state (:class:`~pde.fields.base.FieldBase`): The state to check
+        """
+
+    @abstractmethod
+    def initial_state(
+        self,
+        grid: CartesianGrid,
+        *,
+        seed: int | None = None,
+        rng: np.random.Generator | None = None,
+        **kwargs: Any,
+    ) -> FieldBase:
+        """The model's flat state with small random deviations on `grid`.
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+            seed (int, optional): Seed of a new random generator
+            rng (:class:`~numpy.random.Generator`, optional): Generator to use instead
+            **kwargs: The model's flat state and noise (see the subclass)
+
+        Returns:
+            :class:`~pde.fields.base.FieldBase`: the state
+        """
+
+    @abstractmethod
+    def linear_growth(self, grid: CartesianGrid, **flat: float) -> np.ndarray:
+        """The growth of each Fourier mode of `grid` about the flat state.
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+            **flat: What fixes the flat state, where the model needs it
+
+        Returns:
+            :class:`~numpy.ndarray`: the factor per step (maps) or the rate
+            (continuous time) of every mode of :func:`numpy.fft.fft2`, shape
+            ``grid.shape``
+        """
+
+    @abstractmethod
+    def flat_onset(self, grid: CartesianGrid | None = None, **flat: float) -> Onset:
+        """The critical parameter above which the flat state is linearly unstable.
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`, optional): Take the modes of this
+                grid; without one, all wave vectors of the plane (the continuum)
+            **flat: What fixes the flat state, where the model needs it
+
+        Returns:
+            :class:`Onset`: the parameter, its critical value and a critical mode
+        """
+
+    def critical_wavenumber(
+        self, grid: CartesianGrid | None = None, **flat: float
+    ) -> float:
+        """|k| of the mode that grows first (that of :meth:`flat_onset`)."""
+        return self.flat_onset(grid, **flat).wavenumber
+
+
+class MapPDE(PatternModel, PDEBase):
     """Base of models that map the state from one plate collision to the next.
 
-    Subclasses set :attr:`condition_class` and implement :attr:`parameters` and
-    :meth:`make_steps`; solving, the condition cycle and the refusal of py-pde's
-    integrators are shared. Time counts collisions: one step per unit of t.
+    Subclasses set :attr:`condition_class` and implement :attr:`parameters`,
+    :meth:`make_steps` and the :class:`PatternModel` interface; solving, the condition
+    cycle and the refusal of py-pde's integrators are shared. Time counts collisions:
+    one step per unit of t.
     """
 
     condition_class: ClassVar[type[MapCondition]]
@@ -174,7 +286,7 @@ class MapPDE(PDEBase):
 
     @abstractmethod
     def make_steps(self, state: FieldBase) -> list[Callable[[np.ndarray], Any]]:
-        """Check `state` and build one step per condition for its grid.
+        """Check `state` (:meth:`check_state`) and build one step per condition.
 
         Args:
             state (:class:`~pde.fields.base.FieldBase`): An example of the state
@@ -229,7 +341,7 @@ class MapPDE(PDEBase):
             )
             raise ValueError(msg)
         # check before py-pde's trackers start (a storage would create its file)
-        self.make_steps(state)
+        self.check_state(state)
         return super().solve(state, t_range, 1, tracker, solver=solver, **kwargs)
 
     def evolution_rate(self, state, t=0):

@@ -37,15 +37,16 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from ..core.fourier import wavenumbers_squared
+from ..core.fourier import wavenumbers_squared, wavevectors
 from ..core.validation import check_grid, check_real_field
-from .base import MapCondition, MapPDE
+from ..initial import noisy_flat
+from .base import MapCondition, MapPDE, Onset
 from .spectral import SpectralFilter
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
 
-    from pde import ScalarField
+    from pde import CartesianGrid, ScalarField
 
 
 def local_map(xi: np.ndarray, r: float) -> np.ndarray:
@@ -104,7 +105,11 @@ def period_doubling_onset(beta: float) -> float:
     Returns:
         float: r_c (for beta <= 1 the uniform mode doubles first, at r = e^(1/2))
     """
-    f_max = filter_peak(beta)[1]
+    return _doubling_onset(filter_peak(beta)[1])
+
+
+def _doubling_onset(f_max: float) -> float:
+    """r_c at which f_max (xi*(xi* - 1) - 1) = 1, with s = xi* - 1 = sqrt(2 ln r)."""
     s = (-1.0 + math.sqrt(5.0 + 4.0 / f_max)) / 2.0  # s (s + 1) = 1 + 1 / f_max
     return math.exp(0.5 * s * s)
 
@@ -179,6 +184,90 @@ class CoupledMapPDE(MapPDE):
         )
         return f"{name}(conditions=[{items}], beta={self.beta:g})"
 
+    def check_state(self, state: ScalarField) -> None:
+        """Check that `state` is a finite real field on a periodic 2-D grid.
+
+        Args:
+            state (:class:`~pde.fields.ScalarField`): The field xi
+        """
+        check_grid(state.grid)
+        check_real_field(state.data, "The coupled map's field")
+
+    def initial_state(
+        self,
+        grid: CartesianGrid,
+        *,
+        seed: int | None = None,
+        rng: np.random.Generator | None = None,
+        mean: float | None = None,
+        noise: float = 1e-3,
+    ) -> ScalarField:
+        """The flat state with uniform noise in [-noise, noise].
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+            seed (int, optional): Seed of a new random generator
+            rng (:class:`~numpy.random.Generator`, optional): Generator to use instead
+            mean (float, optional): The mean; by default the stable fixed point
+                :func:`flat_state` of the first condition's r (a mean away from it
+                excites the uniform mode)
+            noise (float): Half-width of the uniform deviations
+
+        Returns:
+            :class:`~pde.fields.ScalarField`: the field xi
+        """
+        if mean is None:
+            mean = flat_state(self.conditions[0].r)
+        return noisy_flat(grid, mean=mean, noise=noise, seed=seed, rng=rng, label="xi")
+
+    def linear_growth(self, grid: CartesianGrid) -> np.ndarray:
+        """The factor by which one cycle multiplies each mode about the flat state.
+
+        A mode of wave number k is multiplied by :math:`\\mu(k) = f(k) M_r'(\\xi^*)`
+        per step; several conditions must share r (so that they share the flat state
+        :math:`\\xi^*`), and their factors multiply.
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+
+        Returns:
+            :class:`~numpy.ndarray`: mu of every mode of :func:`numpy.fft.fft2`
+        """
+        r = self._common("r")
+        k2 = wavenumbers_squared(grid.shape, check_grid(grid), real=False)
+        factor = np.ones(grid.shape)
+        for cond in self.conditions:
+            factor = factor * coupling_filter(k2, cond.beta) * flat_slope(r)
+        return factor
+
+    def flat_onset(self, grid: CartesianGrid | None = None) -> Onset:
+        """The r above which the flat state is unstable to a period-2 pattern.
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`, optional): Take the modes of this
+                grid; without one, the continuum (:func:`period_doubling_onset`)
+
+        Returns:
+            :class:`~pdegran.models.base.Onset`: r_c and the mode where f is largest
+        """
+        beta = self._common("beta")
+        if grid is None:
+            k2_peak = filter_peak(beta)[0]
+            return Onset("r", period_doubling_onset(beta), (math.sqrt(k2_peak), 0.0))
+        k0, k1 = wavevectors(grid.shape, check_grid(grid))
+        f = coupling_filter(k0**2 + k1**2, beta)
+        index = np.unravel_index(np.argmax(f), f.shape)
+        onset = _doubling_onset(float(f[index]))
+        return Onset("r", onset, (float(k0[index]), float(k1[index])))
+
+    def _common(self, name: str) -> float:
+        """The value of a condition field that every condition must share."""
+        values = {getattr(cond, name) for cond in self.conditions}
+        if len(values) > 1:
+            msg = f"The flat state's stability needs conditions with the same {name}"
+            raise ValueError(msg)
+        return values.pop()
+
     def make_steps(self, state: ScalarField) -> list[Callable[[np.ndarray], None]]:
         """One step per condition: the local map, then the filter, in place.
 
@@ -188,8 +277,8 @@ class CoupledMapPDE(MapPDE):
         Returns:
             list: functions ``step(data)`` advancing the data by one collision
         """
-        dx = check_grid(state.grid)
-        check_real_field(state.data, "The coupled map's field")
+        self.check_state(state)
+        dx = state.grid.discretization[0]
         shape = state.grid.shape
 
         def make_step(cond: CoupledMapCondition) -> Callable[[np.ndarray], None]:
@@ -205,7 +294,9 @@ class CoupledMapPDE(MapPDE):
         return [make_step(cond) for cond in self.conditions]
 
     def multipliers(self, state: ScalarField) -> np.ndarray:
-        """Growth factor per step of each Fourier mode of a perturbed flat state.
+        """Growth factor per step of each mode of the real FFT (pdegran 0.2's name).
+
+        :meth:`linear_growth` gives the same on the full FFT layout, for cycles too.
 
         Args:
             state (:class:`~pde.fields.ScalarField`): An example of the field (its

@@ -54,6 +54,7 @@ from pde import FieldCollection, PDEBase, ScalarField
 
 from ..core.fourier import wavevectors
 from ..core.validation import check_finite_number, check_grid, check_real_field
+from .base import Onset, PatternModel
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -164,7 +165,7 @@ def mass_rate_numpy(
 
 
 # --- the model ----------------------------------------------------------------------
-class OrderParameterPDE(PDEBase):
+class OrderParameterPDE(PatternModel, PDEBase):
     """The order-parameter model of Tsimring and Aranson (see the module docstring).
 
     Solved by py-pde's own solvers and backends: ``eq.solve(state, t_range, dt=...,
@@ -176,6 +177,7 @@ class OrderParameterPDE(PDEBase):
     """
 
     explicit_time_dependence = False
+    growth_kind = "rate"
 
     def __init__(
         self,
@@ -258,14 +260,35 @@ class OrderParameterPDE(PDEBase):
         ]
         return FieldCollection(fields, labels=list(FIELD_LABELS))
 
-    def check_state(self, state) -> float:
-        """Check that the model can evolve `state` and return the grid spacing.
+    def initial_state(
+        self,
+        grid,
+        *,
+        seed: int | None = None,
+        rng: np.random.Generator | None = None,
+        rho0: float,
+        noise: float = 1e-2,
+    ) -> FieldCollection:
+        """A flat layer of mass rho0 with Gaussian noise in Re psi and Im psi.
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+            seed (int, optional): Seed of a new random generator
+            rng (:class:`~numpy.random.Generator`, optional): Generator to use instead
+            rho0 (float): Mean mass (>= 0)
+            noise (float): Standard deviation of Re psi and Im psi
+
+        Returns:
+            :class:`~pde.FieldCollection`: (Re psi, Im psi, rho), as
+            :meth:`make_state`
+        """
+        return self.make_state(grid, rho0=rho0, noise=noise, seed=seed, rng=rng)
+
+    def check_state(self, state) -> None:
+        """Check that the model can evolve `state`.
 
         Args:
             state (:class:`~pde.FieldCollection`): (Re psi, Im psi, rho)
-
-        Returns:
-            float: the grid spacing
         """
         if not isinstance(state, FieldCollection) or len(state) != 3:
             msg = (
@@ -277,12 +300,11 @@ class OrderParameterPDE(PDEBase):
         if not all(isinstance(field, ScalarField) for field in state):
             msg = "Each field of the state must be a ScalarField"
             raise ValueError(msg)
-        dx = check_grid(state.grid)
+        check_grid(state.grid)
         data = check_real_field(state.data, "The state")
         if data[2].min() < 0:
             msg = f"rho must not be negative, but its minimum is {data[2].min():g}"
             raise ValueError(msg)
-        return dx
 
     def solve(self, state, t_range, dt=None, tracker="auto", **kwargs):
         """Solve with py-pde, after checking the state (before any tracker starts).
@@ -338,7 +360,8 @@ class OrderParameterPDE(PDEBase):
         if backend.name != "numba":
             msg = f"{self.__class__.__name__} has a compiled rate for numba only"
             raise NotImplementedError(msg)
-        dx = self.check_state(state)
+        self.check_state(state)
+        dx = state.grid.discretization[0]
         gamma, omega, b = self.gamma, self.omega, self.b
         alpha, beta = self.alpha, self.beta
 
@@ -372,16 +395,55 @@ class OrderParameterPDE(PDEBase):
             float: gamma_c = sqrt(min over k of (1 + rho0 + k^2)^2 + (omega - b k^2)^2)
         """
         if grid is None:
-            k2 = np.array([self.critical_wavenumber(rho0) ** 2])
+            k2 = np.array([self._critical_k2(rho0)])
         else:
             k2 = laplacian_eigenvalues(grid)
-        values = (1 + rho0 + k2) ** 2 + (self.omega - self.b * k2) ** 2
-        return float(np.sqrt(values.min()))
+        return float(np.sqrt(self._threshold_squared(k2, rho0).min()))
 
-    def critical_wavenumber(self, rho0: float = 0.0) -> float:
-        """The wave number k_c of the first unstable mode (0: uniform oscillation)."""
-        k2 = (self.b * self.omega - 1 - rho0) / (1 + self.b**2)
-        return math.sqrt(max(k2, 0.0))
+    def linear_growth(self, grid, rho0: float = 0.0) -> np.ndarray:
+        """The growth rate of each mode of `grid` (:meth:`growth_rates`)."""
+        return self.growth_rates(grid, rho0)
+
+    def flat_onset(self, grid=None, rho0: float = 0.0) -> Onset:
+        """The forcing gamma_c above which the flat state is unstable.
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`, optional): Take the modes of this
+                grid (eigenvalues of the 5-point Laplacian); without one, all k
+            rho0 (float): Mass of the flat state
+
+        Returns:
+            :class:`~pdegran.models.base.Onset`: gamma_c (:meth:`threshold`) and a
+            critical mode
+        """
+        if grid is None:
+            k = (self._critical_k2(rho0) ** 0.5, 0.0)
+        else:
+            k0, k1 = wavevectors(grid.shape, check_grid(grid))
+            values = self._threshold_squared(laplacian_eigenvalues(grid), rho0)
+            index = np.unravel_index(np.argmin(values), values.shape)
+            k = (float(k0[index]), float(k1[index]))
+        return Onset("gamma", self.threshold(rho0, grid=grid), k)
+
+    def critical_wavenumber(self, grid=None, rho0: float = 0.0) -> float:
+        """The wave number k_c of the first unstable mode (0: uniform oscillation).
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`, optional): Take the modes of this
+                grid; without one, all k
+            rho0 (float): Mass of the flat state
+        """
+        if isinstance(grid, (int, float)):  # pdegran 0.2: critical_wavenumber(rho0)
+            grid, rho0 = None, float(grid)
+        return self.flat_onset(grid, rho0).wavenumber
+
+    def _critical_k2(self, rho0: float) -> float:
+        """k^2 of the first unstable mode of the plane."""
+        return max((self.b * self.omega - 1 - rho0) / (1 + self.b**2), 0.0)
+
+    def _threshold_squared(self, k2: np.ndarray, rho0: float) -> np.ndarray:
+        """gamma^2 at which the modes of squared wave number k2 stop decaying."""
+        return (1 + rho0 + k2) ** 2 + (self.omega - self.b * k2) ** 2
 
     def growth_rates(self, grid, rho0: float = 0.0) -> np.ndarray:
         """Growth rate of each mode of `grid` about the flat state (rho = rho0).

@@ -1,7 +1,9 @@
 """Named presets of every model, and the registry that finds them by name.
 
-:mod:`~pdegran.scenes.base` holds what all scenes share (grid, initial conditions,
-overrides, the registry); each model's scenes sit in a module of their own:
+:mod:`~pdegran.scenes.base` holds what all scenes share (grid, overrides, running),
+:mod:`~pdegran.scenes.initial` every initial condition and
+:mod:`~pdegran.scenes.registry` the registry; each model's scenes sit in a module of
+their own:
 :mod:`~pdegran.scenes.granular` (Ko, Jeong and Moon), :mod:`~pdegran.scenes.coupled_map`
 (``ccm-*``, Venkataramani and Ott) and :mod:`~pdegran.scenes.order_parameter`
 (``ta-*``, Tsimring and Aranson).
@@ -9,22 +11,25 @@ overrides, the registry); each model's scenes sit in a module of their own:
 
 from __future__ import annotations
 
-from .base import (
+from .base import SceneBase
+from .initial import (
+    AmplitudeBump,
+    Excitations,
     FinalStateOf,
     GaussianBump,
+    NoisyAmplitude,
     NoisyFlat,
     PatchOf,
-    SceneBase,
-    get_scene,
-    register_scene,
-    registered_scenes,
+    RingedBump,
 )
+from .registry import get_scene, register_scene, registered_scenes
+
+# isort: split
 from .granular import GranularScene, OscillonStructure  # registered first
-from .seeds import Excitations, RingedBump
 
 # isort: split
 from .coupled_map import CoupledMapScene
-from .order_parameter import AmplitudeBump, NoisyAmplitude, OrderParameterScene
+from .order_parameter import OrderParameterScene
 
 __all__ = [
     "AmplitudeBump",

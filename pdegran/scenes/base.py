@@ -23,97 +23,11 @@ import numpy as np
 import pde
 
 from ..core.validation import check_finite_number
-from ..initial import cut_patch, gaussian_bump, initial_state
 from ..trackers import MassTracker
+from .initial import NoisyFlat
 
 if TYPE_CHECKING:
-    from pde import ScalarField
-    from pde.pdes.base import PDEBase
-
-
-@dataclass(frozen=True)
-class NoisyFlat:
-    """The paper's initial condition: flat with uniform noise in [-noise, noise]."""
-
-    mean: float = 10.0
-    """float: mean density sigma_0"""
-    noise: float = 1e-3
-    """float: half-width of the uniform deviations"""
-
-    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
-        """The density on `grid` for this seed."""
-        return initial_state(grid, mean=self.mean, noise=self.noise, seed=seed)
-
-
-@dataclass(frozen=True)
-class GaussianBump:
-    """A flat layer with a Gaussian bump in the middle (as :func:`gaussian_bump`)."""
-
-    amplitude: float
-    """float: height of the bump above the mean"""
-    width: float
-    """float: standard deviation of the Gaussian, in length units"""
-    mean: float = 10.0
-    """float: value far from the bump"""
-
-    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
-        """The field on `grid` (the seed is not used)."""
-        return gaussian_bump(
-            grid, amplitude=self.amplitude, width=self.width, mean=self.mean
-        )
-
-
-@dataclass(frozen=True)
-class FinalStateOf:
-    """The final state of another scene, run on the same grid with the same seed.
-
-    A scene that starts from it continues the source's condition cycle when the
-    source runs an even number of steps (both start with ``conditions[0]``).
-    """
-
-    source: str | SceneBase
-    """str or :class:`SceneBase`: the scene to run, or the name of a registered one"""
-    steps: int | None = None
-    """int: steps of the source run; the source scene's own by default"""
-
-    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
-        """The density on `grid` for this seed."""
-        source = self.source
-        if isinstance(source, str):
-            source = get_scene(source)
-        steps = source.steps if self.steps is None else self.steps
-        return source.solve(source.prepare(source.initial.make(grid, seed)), steps)
-
-
-@dataclass(frozen=True)
-class PatchOf:
-    """A patch cut from the pattern of another scene, on a flat background.
-
-    The source scene runs on the same grid with the same seed; the patch is cut with a
-    Gaussian window of standard deviation `width` around the source's highest density
-    (``center="peak"``) or its lowest (``center="cell"``), on the pattern's mean.
-    """
-
-    source: str | SceneBase
-    """str or :class:`SceneBase`: the scene whose pattern is cut, or its name"""
-    width: float
-    """float: standard deviation of the Gaussian window, in length units"""
-    steps: int | None = None
-    """int: steps of the source run; the source scene's own by default"""
-    center: str = "peak"
-    """str: "peak" centres the patch on the highest density, "cell" on the lowest"""
-
-    def __post_init__(self) -> None:
-        if self.center not in {"peak", "cell"}:
-            msg = f"center must be 'peak' or 'cell', not {self.center!r}"
-            raise ValueError(msg)
-
-    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
-        """The density on `grid` for this seed."""
-        pattern = FinalStateOf(self.source, self.steps).make(grid, seed)
-        pick = np.argmax if self.center == "peak" else np.argmin
-        index = np.unravel_index(pick(pattern.data), pattern.data.shape)
-        return cut_patch(pattern, width=self.width, center=grid.cell_coords[index])
+    from ..models.base import PatternModel
 
 
 @dataclass(frozen=True)
@@ -171,17 +85,18 @@ class SceneBase(ABC):
     continuous-time model, whose phases are all present at one time)"""
 
     @abstractmethod
-    def make_equation(self) -> PDEBase:
+    def make_equation(self) -> PatternModel:
         """The model of the scene."""
 
-    def check(self, state, eq: PDEBase) -> None:
+    def check(self, state, eq: PatternModel) -> None:
         """Validate the state and the parameters before anything is written.
 
-        Map models build their steps, which checks grid, state and parameters.
+        Args:
+            state: The initial state
+            eq (:class:`~pdegran.models.base.PatternModel`): The scene's model, which
+                checks grid, state and parameters (:meth:`check_state`)
         """
-        make_steps = getattr(eq, "make_steps", None)
-        if make_steps is not None:
-            make_steps(state)
+        eq.check_state(state)
 
     def solve_arguments(self) -> dict[str, Any]:
         """Further arguments of the model's ``solve`` (e.g. dt and solver)."""
@@ -230,7 +145,7 @@ class SceneBase(ABC):
         length = self.size * self.spacing
         return pde.CartesianGrid([[0, length], [0, length]], self.size, periodic=True)
 
-    def create(self, **overrides: Any) -> tuple[Any, PDEBase]:
+    def create(self, **overrides: Any) -> tuple[Any, PatternModel]:
         """The initial state and the equation, after applying `overrides`.
 
         Args:
@@ -306,35 +221,4 @@ def _condition_index(text: str, count: int) -> int:
     return int(text)
 
 
-_SCENES: dict[str, SceneBase] = {}
-
-
-def register_scene(scene: SceneBase, *, replace: bool = False) -> SceneBase:
-    """Add `scene` to the registry, so :func:`get_scene` and the CLI find it.
-
-    Args:
-        scene (:class:`SceneBase`): The preset
-        replace (bool): Whether an existing scene of that name may be replaced
-
-    Returns:
-        :class:`SceneBase`: the scene
-    """
-    if scene.name in _SCENES and not replace:
-        msg = f"A scene named {scene.name!r} exists; pass replace=True to replace it"
-        raise ValueError(msg)
-    _SCENES[scene.name] = scene
-    return scene
-
-
-def get_scene(name: str) -> SceneBase:
-    """The registered scene called `name`."""
-    try:
-        return _SCENES[name]
-    except KeyError:
-        msg = f"Unknown scene {name!r}; registered scenes: {', '.join(sorted(_SCENES))}"
-        raise ValueError(msg) from None
-
-
-def registered_scenes() -> dict[str, SceneBase]:
-    """All registered scenes by name."""
-    return dict(_SCENES)
+__all__ = ["SceneBase"]

@@ -15,7 +15,9 @@ from typing import Any, ClassVar
 
 from ..models.coupled_map import CoupledMapCondition, CoupledMapPDE, flat_state
 from ..trackers import MassTracker
-from .base import FinalStateOf, GaussianBump, NoisyFlat, SceneBase, register_scene
+from .base import SceneBase
+from .initial import FinalStateOf, GaussianBump, NoisyFlat
+from .registry import register_scene
 
 
 @dataclass(frozen=True)

@@ -7,10 +7,12 @@ from typing import Any, ClassVar
 
 from pde import ScalarField
 
+from .. import paper
 from ..core.validation import check_dtype
 from ..models.granular import Condition, GranularPDE, check_disc_kind, method_class
-from .base import FinalStateOf, PatchOf, SceneBase, register_scene
-from .seeds import Excitations
+from .base import SceneBase
+from .initial import Excitations, FinalStateOf, PatchOf
+from .registry import register_scene
 
 
 @dataclass(frozen=True)
@@ -32,11 +34,11 @@ class GranularScene(SceneBase):
     the map is computed (disc, second stage, precision; README, "Speed against
     accuracy")."""
 
-    radius: float = 6.0
+    radius: float = paper.RADIUS
     """float: radius R of the interaction region"""
-    diffusion: float = 3.65
+    diffusion: float = paper.DIFFUSION
     """float: D t_d"""
-    c: float = 0.7
+    c: float = paper.C
     """float: quadratic coefficient of G"""
     disc: str = "lattice"
     """str: discretization of the interaction disc ("lattice" or "area")"""

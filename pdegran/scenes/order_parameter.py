@@ -18,47 +18,16 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
-import numpy as np
 from pde import FieldCollection
 
 from ..models.order_parameter import FIELD_LABELS, OrderParameterPDE
 from ..trackers import MassTracker
-from .base import SceneBase, register_scene
+from .base import SceneBase
+from .initial import AmplitudeBump, NoisyAmplitude
+from .registry import register_scene
 
 SCHEMES = {"euler": "euler", "explicit": "euler", "runge-kutta": "runge-kutta"}
 """dict: the py-pde solvers a scene may use, with the scheme of their dt limit"""
-
-
-@dataclass(frozen=True)
-class NoisyAmplitude:
-    """A flat layer of mass rho0 with Gaussian noise in Re psi and Im psi."""
-
-    noise: float = 1e-2
-    """float: standard deviation of Re psi and Im psi"""
-
-    def make(self, grid, seed: int, *, rho0: float) -> FieldCollection:
-        """The state (Re psi, Im psi, rho) on `grid` for this seed."""
-        return OrderParameterPDE.make_state(
-            grid, rho0=rho0, noise=self.noise, seed=seed
-        )
-
-
-@dataclass(frozen=True)
-class AmplitudeBump:
-    """A Gaussian bump of Re psi in the middle of a flat layer of mass rho0."""
-
-    amplitude: float
-    """float: height of the bump of Re psi"""
-    width: float
-    """float: standard deviation of the Gaussian, in length units"""
-
-    def make(self, grid, seed: int, *, rho0: float) -> FieldCollection:
-        """The state (Re psi, Im psi, rho) on `grid` (the seed is not used)."""
-        state = OrderParameterPDE.make_state(grid, rho0=rho0, noise=0.0)
-        middle = np.array([(low + high) / 2 for low, high in grid.axes_bounds])
-        r2 = ((grid.cell_coords - middle) ** 2).sum(axis=-1)
-        state[0].data[...] = self.amplitude * np.exp(-r2 / (2 * self.width**2))
-        return state
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ import pde
 
 from ..core.validation import check_finite_number, check_integer
 from ..scenes import PatchOf, get_scene
-from ..scenes.seeds import Excitations, RingedBump
+from ..scenes.initial import Excitations, RingedBump
 from ..trackers.localized import BURST, LocalizedStructureTracker
 from .spec import check_templates, templated_model
 
@@ -40,9 +40,9 @@ def make_seed(seed: dict[str, Any]):
     ``kind``     further keys, and what the seed is
     ============ =============================================================
     ``bump``     ``amplitude``, ``width``: one Gaussian bump
-                 (:meth:`~pdegran.scenes.seeds.Excitations.single`)
+                 (:meth:`~pdegran.scenes.initial.Excitations.single`)
     ``ring``     ``amplitude``, ``width``, ``ring_radius``: a bump in a trough of
-                 the same mass (:class:`~pdegran.scenes.seeds.RingedBump`)
+                 the same mass (:class:`~pdegran.scenes.initial.RingedBump`)
     ``patch``    ``source`` (a scene), ``width``, optionally ``center`` ("peak"
                  or "cell"), ``steps`` and ``settings`` (overrides of the source
                  scene, e.g. ``{"disc": "lattice"}``, so that a record does not

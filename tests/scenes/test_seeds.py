@@ -7,7 +7,7 @@ import pde
 import pytest
 
 from pdegran.analysis import find_oscillons
-from pdegran.scenes.seeds import Excitations, RingedBump
+from pdegran.scenes.initial import Excitations, RingedBump
 
 
 @pytest.fixture

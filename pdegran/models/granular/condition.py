@@ -5,8 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
+from ...core.validation import positive_count
 from ..base import MapCondition
-from .diffusion.base import method_class, positive_count
+from .diffusion.base import method_class
 from .disc import check_disc_kind
 
 

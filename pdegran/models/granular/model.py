@@ -6,19 +6,23 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ... import paper
 from ...core.validation import check_density, check_grid
+from ...initial import initial_state
 from ..base import MapPDE
 from .condition import Condition
 from .diffusion import DiffusionStage, check_method_options
 from .diffusion.base import options_for
 from .diffusion.symbol import config_key
 from .functions import paper_mobility, paper_slope, python_function
+from .stability import FlatOnset, continuum_onset, flat_growth_factors, flat_onset
 from .transfer import TransferStage
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
 
-    from pde import ScalarField
+    from numpy.typing import DTypeLike
+    from pde import CartesianGrid, ScalarField
 
 
 class GranularPDE(MapPDE):
@@ -46,9 +50,9 @@ class GranularPDE(MapPDE):
         alpha: float | None = None,
         epsilon: float | None = None,
         conditions: Sequence[Condition] | None = None,
-        radius: float = 6.0,
-        diffusion: float = 3.65,
-        c: float = 0.7,
+        radius: float = paper.RADIUS,
+        diffusion: float = paper.DIFFUSION,
+        c: float = paper.C,
         slope: Callable = paper_slope,
         mobility: Callable = paper_mobility,
         disc: str = "lattice",
@@ -171,6 +175,102 @@ class GranularPDE(MapPDE):
         if self.diffusion_options:
             args.append(f"diffusion_options={self.diffusion_options!r}")
         return f"{self.__class__.__name__}({', '.join(args)})"
+
+    def check_state(self, state: ScalarField) -> None:
+        """Check that the map can advance `state` with these conditions.
+
+        The grid (2-D, periodic, square cells), the density (finite, non-negative,
+        float64 or float32) and the parameters that depend on the grid (the disc fits
+        it, enough substeps for the second stage's method) are checked; nothing is
+        compiled.
+
+        Args:
+            state (:class:`~pde.fields.ScalarField`): The density
+        """
+        self.make_stages(state)
+
+    def initial_state(
+        self,
+        grid: CartesianGrid,
+        *,
+        seed: int | None = None,
+        rng: np.random.Generator | None = None,
+        mean: float = paper.MEAN_DENSITY,
+        noise: float = paper.NOISE,
+        dtype: DTypeLike = np.float64,
+    ) -> ScalarField:
+        """The paper's initial state: a flat layer with uniform noise.
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+            seed (int, optional): Seed of a new random generator
+            rng (:class:`~numpy.random.Generator`, optional): Generator to use instead
+            mean (float): Mean density sigma_0
+            noise (float): Deviations are uniform in [-noise, noise]
+            dtype: float64 or float32, the precision the map then runs in
+
+        Returns:
+            :class:`~pde.fields.ScalarField`: the density (as
+            :func:`~pdegran.initial_state`)
+        """
+        return initial_state(
+            grid, mean=mean, noise=noise, seed=seed, rng=rng, dtype=dtype
+        )
+
+    def linear_growth(self, grid: CartesianGrid) -> np.ndarray:
+        """The factor by which one cycle of the conditions multiplies each mode.
+
+        Exact for small perturbations of a flat layer at epsilon = 0, where the
+        mobility is 1 for every status
+        (:mod:`~pdegran.models.granular.stability`); for epsilon != 0 the mobility
+        depends on the ranks of the noise, which no linearization captures. With
+        several conditions, the product of their factors (one cycle).
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+
+        Returns:
+            :class:`~numpy.ndarray`: lambda of every mode of :func:`numpy.fft.fft2`
+        """
+        dx = check_grid(grid)
+        factor = np.ones(grid.shape)
+        for cond in self.conditions:
+            factor = factor * flat_growth_factors(
+                grid.shape,
+                dx,
+                alpha=cond.alpha,
+                radius=cond.radius,
+                diffusion=cond.diffusion,
+                disc=cond.disc,
+                real=False,
+            )
+        return factor
+
+    def flat_onset(self, grid: CartesianGrid | None = None) -> FlatOnset:
+        """The alpha above which the flat layer at epsilon = 0 is unstable.
+
+        It does not depend on the conditions' alpha and epsilon, only on R, D t_d and
+        the disc, which all conditions must share.
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`, optional): Take the modes of this
+                grid (:func:`~pdegran.flat_onset`); without one, the continuum value
+                (:func:`~pdegran.models.granular.stability.continuum_onset`)
+
+        Returns:
+            :class:`~pdegran.models.granular.FlatOnset`: alpha_c and a critical mode
+        """
+        settings = {(c.radius, c.diffusion, c.disc) for c in self.conditions}
+        if len(settings) > 1:
+            msg = "The onset is defined for conditions with the same R, D t_d and disc"
+            raise ValueError(msg)
+        radius, diffusion, disc = settings.pop()
+        if grid is None:
+            return continuum_onset(radius=radius, diffusion=diffusion)
+        dx = check_grid(grid)
+        return flat_onset(
+            grid.shape, dx, radius=radius, diffusion=diffusion, disc=disc
+        )
 
     def make_stages(
         self, state: ScalarField

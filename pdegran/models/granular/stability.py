@@ -31,39 +31,40 @@ the ranks of the noise, which no small-amplitude expansion captures.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import fft
+from scipy import fft, optimize, special
 
 from ...core.fourier import wavevectors
+from ..base import Onset
 from .disc import make_disc
 
 
 @dataclass(frozen=True)
-class FlatOnset:
-    """Where the flat state of the map at epsilon = 0 first becomes unstable."""
+class FlatOnset(Onset):
+    """Where the flat state of the map at epsilon = 0 first becomes unstable.
 
-    alpha: float
-    """float: the critical alpha_c, above which a mode grows"""
-    wavevector: tuple[float, float]
-    """tuple: one critical wave vector (k along axis 0, k along axis 1)"""
-    disc_transform: float
+    The parameter is alpha; :attr:`alpha` is its critical value.
+    """
+
+    disc_transform: float = math.nan
     """float: h(k) of the critical mode"""
 
     @property
-    def wavenumber(self) -> float:
-        """float: |k| of the critical mode"""
-        return float(np.hypot(*self.wavevector))
-
-    @property
-    def wavelength(self) -> float:
-        """float: 2 pi / |k| of the critical mode"""
-        return 2 * np.pi / self.wavenumber
+    def alpha(self) -> float:
+        """float: the critical alpha_c, above which a mode grows"""
+        return self.value
 
 
 def disc_transform(
-    shape: tuple[int, int], dx: float, radius: float, *, disc: str = "lattice"
+    shape: tuple[int, int],
+    dx: float,
+    radius: float,
+    *,
+    disc: str = "lattice",
+    real: bool = True,
 ) -> np.ndarray:
     """The transform h(k) of the disc average on the grid's wave vectors.
 
@@ -72,11 +73,13 @@ def disc_transform(
         dx (float): Grid spacing
         radius (float): Radius R of the interaction region
         disc (str): Discretization of the disc, "lattice" or "area"
+        real (bool): The layout of :func:`scipy.fft.rfft2`, shape (n0, n1 // 2 + 1),
+            instead of the full one of :func:`scipy.fft.fft2`
 
     Returns:
-        :class:`~numpy.ndarray`: h on the real-FFT layout, shape (n0, n1 // 2 + 1)
+        :class:`~numpy.ndarray`: h on the wave vectors of the chosen layout
     """
-    k0, k1 = wavevectors(shape, dx, real=True)
+    k0, k1 = wavevectors(shape, dx, real=real)
     h = np.zeros_like(k0)
     offsets = make_disc(radius, dx, disc)
     for i, j, weight in zip(offsets.di, offsets.dj, offsets.weights, strict=True):
@@ -92,6 +95,7 @@ def flat_growth_factors(
     radius: float,
     diffusion: float,
     disc: str = "lattice",
+    real: bool = True,
 ) -> np.ndarray:
     """The factor lambda(k) by which one step multiplies each mode of a flat layer.
 
@@ -104,12 +108,14 @@ def flat_growth_factors(
         radius (float): Radius R of the interaction region
         diffusion (float): D t_d
         disc (str): Discretization of the disc, "lattice" or "area"
+        real (bool): The layout of :func:`scipy.fft.rfft2` (default) instead of the
+            full one of :func:`scipy.fft.fft2`
 
     Returns:
-        :class:`~numpy.ndarray`: lambda on the real-FFT layout
+        :class:`~numpy.ndarray`: lambda on the wave vectors of the chosen layout
     """
-    k0, k1 = wavevectors(shape, dx, real=True)
-    h = disc_transform(shape, dx, radius, disc=disc)
+    k0, k1 = wavevectors(shape, dx, real=real)
+    h = disc_transform(shape, dx, radius, disc=disc, real=real)
     return (1 + alpha * (h - 1)) * np.exp(-diffusion * (k0**2 + k1**2))
 
 
@@ -179,7 +185,47 @@ def flat_onset(
     threshold[usable] = growth / damping[usable]
     index = np.unravel_index(np.argmin(threshold), threshold.shape)
     return FlatOnset(
-        alpha=float(threshold[index]),
+        parameter="alpha",
+        value=float(threshold[index]),
         wavevector=(float(k0[index]), float(k1[index])),
         disc_transform=float(h[index]),
+    )
+
+
+def continuum_onset(*, radius: float, diffusion: float) -> FlatOnset:
+    """The critical alpha of the continuum map at epsilon = 0 (no grid).
+
+    In the plane the disc average has the transform :math:`h(k) = 2 J_1(kR) / (kR)`,
+    so :math:`\alpha_c = \\min_k (1 + e^{D t_d k^2}) / (1 - h(k))`: the limit of
+    :func:`flat_onset` as the grid spacing goes to zero.
+
+    Args:
+        radius (float): Radius R of the interaction region
+        diffusion (float): D t_d
+
+    Returns:
+        :class:`FlatOnset`: alpha_c, the critical wave vector (along axis 0) and h
+    """
+
+    def threshold(k: float) -> float:
+        h = 2 * special.j1(k * radius) / (k * radius)
+        return (1 + math.exp(min(diffusion * k * k, 700.0))) / (1 - h)
+
+    # the first minimum of h lies at kR = 5.1356; the threshold's minimum lies below it
+    ks = np.linspace(0.05, 6.0, 600) / radius
+    best = ks[int(np.argmin([threshold(k) for k in ks]))]
+    step = ks[1] - ks[0]
+    found = optimize.minimize_scalar(
+        threshold,
+        bounds=(best - step, best + step),
+        method="bounded",
+        options={"xatol": 1e-12},
+    )
+    k = float(found.x)
+    h = 2 * special.j1(k * radius) / (k * radius)
+    return FlatOnset(
+        parameter="alpha",
+        value=float(found.fun),
+        wavevector=(k, 0.0),
+        disc_transform=float(h),
     )

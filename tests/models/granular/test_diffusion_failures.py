@@ -102,7 +102,7 @@ def test_sizes_beyond_the_feasible_are_refused():
 
 def test_other_data_types_are_refused():
     """The stage keeps float64 or float32 and refuses the rest."""
-    with pytest.raises(ValueError, match="float64 or float32 densities, not float16"):
+    with pytest.raises(ValueError, match="must be float64 or float32, not float16"):
         DiffusionStage((8, 8), 1.0, 1.0, dtype=np.float16)
 
 

@@ -4,69 +4,12 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Iterable, Mapping
 from typing import Any, ClassVar
 
 import numpy as np
 
-from ....core.validation import check_finite_number
-
-STATE_DTYPES = (np.dtype(np.float64), np.dtype(np.float32))
-"""tuple: the data types a density may have; each method keeps the state's type"""
-
-OptionCheck = Callable[[Any, str], Any]
-
-
-def positive_number(value: Any, name: str) -> float:
-    """Check an option that must be a finite number > 0."""
-    return check_finite_number(value, name, minimum=0, strict=True)
-
-
-def positive_count(value: Any, name: str) -> int:
-    """Check an option that must be a whole number >= 1."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        msg = f"{name} must be a whole number >= 1, not {value!r}"
-        raise ValueError(msg)
-    return int(value)
-
-
-def fraction(value: Any, name: str) -> float:
-    """Check an option that must be a number in [0, 1)."""
-    number = check_finite_number(value, name, minimum=0)
-    if number >= 1:
-        msg = f"{name} must be in [0, 1), not {value!r}"
-        raise ValueError(msg)
-    return number
-
-
-def flag(value: Any, name: str) -> bool:
-    """Check an option that must be True or False."""
-    if not isinstance(value, (bool, np.bool_)):
-        msg = f"{name} must be True or False, not {value!r}"
-        raise ValueError(msg)
-    return bool(value)
-
-
-def one_of(*choices: str) -> OptionCheck:
-    """A check that an option is one of `choices`."""
-
-    def check(value: Any, name: str) -> str:
-        if value not in choices:
-            names = ", ".join(repr(choice) for choice in choices)
-            msg = f"{name} must be one of {names}, not {value!r}"
-            raise ValueError(msg)
-        return value
-
-    return check
-
-
-def check_dtype(dtype: Any) -> np.dtype:
-    """The state's data type, which must be float64 or float32."""
-    dtype = np.dtype(dtype)
-    if dtype not in STATE_DTYPES:
-        msg = f"The diffusion stage runs on float64 or float32 densities, not {dtype}"
-        raise ValueError(msg)
-    return dtype
+from ....core.validation import OptionCheck, check_dtype
 
 
 class DiffusionMethod(ABC):

@@ -20,7 +20,8 @@ from __future__ import annotations
 
 from typing import Any, ClassVar
 
-from .base import flag, positive_number, smallest_count
+from ....core.validation import flag, positive_number
+from .base import smallest_count
 from .solvers import SolverDiffusion
 
 RK4_STABILITY_LIMIT = 2.785293563405282

@@ -41,7 +41,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from .base import fraction, positive_count, positive_number
+from ....core.validation import fraction, positive_count, positive_number
 from .solvers import SolverDiffusion, round_off
 
 NUMPY_BACKEND_MAX_SITES = 32 * 32

@@ -24,7 +24,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from .base import one_of, positive_number
+from ....core.validation import one_of, positive_number
 from .solvers import SolverDiffusion
 from .symbol import laplacian_matrix
 

@@ -24,8 +24,9 @@ import numpy as np
 from pde import DiffusionPDE, ScalarField
 from pde.solvers.base import SolverBase
 
+from ....core.validation import one_of
 from ...base import MapStepError
-from .base import DiffusionMethod, one_of
+from .base import DiffusionMethod
 from .symbol import periodic_grid, stiffest_eigenvalue
 
 _logger = logging.getLogger(__name__)

@@ -10,8 +10,13 @@ from typing import Any
 
 import numpy as np
 
-from ....core.validation import check_density, check_finite_number
-from .base import DiffusionMethod, check_dtype, method_class, positive_count
+from ....core.validation import (
+    check_density,
+    check_dtype,
+    check_finite_number,
+    positive_count,
+)
+from .base import DiffusionMethod, method_class
 
 
 class DiffusionStage:

@@ -1,29 +1,126 @@
-"""Initial conditions for localized structures: bumps and craters on a noisy layer.
+"""Initial conditions of scenes, each an object with ``make(grid, seed) -> state``.
 
-Each seed follows the protocol of the scenes' initial conditions
-(:class:`~pdegran.scenes.NoisyFlat`, :class:`~pdegran.scenes.PatchOf`): an object
-with ``make(grid, seed) -> ScalarField``, so it serves as a scene's ``initial`` and as
-the start of a trial of the oscillon search (:mod:`pdegran.sweeps.localized`). The
-layer under the seed is the paper's: mean density 10 with uniform noise of 1e-3 drawn
-from `seed`, so five seeds are five realizations of the same seed.
+A scene's ``initial`` builds its state from the scene's grid and seed (the
+order-parameter model's also take the scene's mass, ``make(grid, seed, rho0=...)``).
+The flat layers, bumps and patches of the Ko-Jeong-Moon map, the seeds of localized
+structures (peaks and craters for dipoles and tetramers, a ringed bump) and the
+amplitude states of the order-parameter model are here; they draw their fields from
+:mod:`pdegran.initial` and the models' own ``initial_state``. :class:`FinalStateOf`
+and :class:`PatchOf` start from what another scene ends with.
 
 A period-2 oscillon is a peak in one phase of the cycle and a crater in the other, so
 structures of oscillons of opposite phase (dipoles, tetramers) start as peaks and
 craters side by side: :class:`Excitations` places Gaussian bumps of either sign at
 offsets from the centre of the grid; :class:`RingedBump` is one bump inside the
-trough that conservation of mass digs around it.
+trough that conservation of mass digs around it. The layer under a seed is the
+paper's: mean density 10 with uniform noise of 1e-3 drawn from `seed`, so five seeds
+are five realizations of the same structure.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pde
 
+from .. import paper
 from ..core.validation import check_finite_number
-from ..initial import initial_state, periodic_distance
+from ..initial import cut_patch, gaussian_bump, initial_state, periodic_distance
+from ..models.order_parameter import OrderParameterPDE
+from .registry import get_scene
+
+if TYPE_CHECKING:
+    from pde import FieldCollection, ScalarField
+
+    from .base import SceneBase
+
+
+@dataclass(frozen=True)
+class NoisyFlat:
+    """The paper's initial condition: flat with uniform noise in [-noise, noise]."""
+
+    mean: float = paper.MEAN_DENSITY
+    """float: mean density sigma_0"""
+    noise: float = paper.NOISE
+    """float: half-width of the uniform deviations"""
+
+    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
+        """The density on `grid` for this seed."""
+        return initial_state(grid, mean=self.mean, noise=self.noise, seed=seed)
+
+
+@dataclass(frozen=True)
+class GaussianBump:
+    """A flat layer with a Gaussian bump in the middle (as :func:`gaussian_bump`)."""
+
+    amplitude: float
+    """float: height of the bump above the mean"""
+    width: float
+    """float: standard deviation of the Gaussian, in length units"""
+    mean: float = paper.MEAN_DENSITY
+    """float: value far from the bump"""
+
+    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
+        """The field on `grid` (the seed is not used)."""
+        return gaussian_bump(
+            grid, amplitude=self.amplitude, width=self.width, mean=self.mean
+        )
+
+
+@dataclass(frozen=True)
+class FinalStateOf:
+    """The final state of another scene, run on the same grid with the same seed.
+
+    A scene that starts from it continues the source's condition cycle when the
+    source runs an even number of steps (both start with ``conditions[0]``).
+    """
+
+    source: str | SceneBase
+    """str or :class:`SceneBase`: the scene to run, or the name of a registered one"""
+    steps: int | None = None
+    """int: steps of the source run; the source scene's own by default"""
+
+    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
+        """The density on `grid` for this seed."""
+        source = self.source
+        if isinstance(source, str):
+            source = get_scene(source)
+        steps = source.steps if self.steps is None else self.steps
+        return source.solve(source.prepare(source.initial.make(grid, seed)), steps)
+
+
+@dataclass(frozen=True)
+class PatchOf:
+    """A patch cut from the pattern of another scene, on a flat background.
+
+    The source scene runs on the same grid with the same seed; the patch is cut with a
+    Gaussian window of standard deviation `width` around the source's highest density
+    (``center="peak"``) or its lowest (``center="cell"``), on the pattern's mean.
+    """
+
+    source: str | SceneBase
+    """str or :class:`SceneBase`: the scene whose pattern is cut, or its name"""
+    width: float
+    """float: standard deviation of the Gaussian window, in length units"""
+    steps: int | None = None
+    """int: steps of the source run; the source scene's own by default"""
+    center: str = "peak"
+    """str: "peak" centres the patch on the highest density, "cell" on the lowest"""
+
+    def __post_init__(self) -> None:
+        if self.center not in {"peak", "cell"}:
+            msg = f"center must be 'peak' or 'cell', not {self.center!r}"
+            raise ValueError(msg)
+
+    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
+        """The density on `grid` for this seed."""
+        pattern = FinalStateOf(self.source, self.steps).make(grid, seed)
+        pick = np.argmax if self.center == "peak" else np.argmin
+        index = np.unravel_index(pick(pattern.data), pattern.data.shape)
+        return cut_patch(pattern, width=self.width, center=grid.cell_coords[index])
 
 
 def _offsets(grid: pde.CartesianGrid, offsets: np.ndarray) -> np.ndarray:
@@ -65,9 +162,9 @@ class Excitations:
     """tuple: position of each excitation relative to the grid's centre"""
     phases: tuple[int, ...] = (1,)
     """tuple: +1 (bump) or -1 (crater) for each excitation"""
-    mean: float = 10.0
+    mean: float = paper.MEAN_DENSITY
     """float: mean density of the layer"""
-    noise: float = 1e-3
+    noise: float = paper.NOISE
     """float: half-width of the uniform noise of the layer"""
 
     def __post_init__(self) -> None:
@@ -141,9 +238,9 @@ class RingedBump:
     """float: standard deviation of the bump and width of the trough"""
     ring_radius: float
     """float: radius of the trough"""
-    mean: float = 10.0
+    mean: float = paper.MEAN_DENSITY
     """float: mean density of the layer"""
-    noise: float = 1e-3
+    noise: float = paper.NOISE
     """float: half-width of the uniform noise of the layer"""
 
     def __post_init__(self) -> None:
@@ -160,3 +257,47 @@ class RingedBump:
         shape = bump - ring * bump.sum() / ring.sum()
         data = _layer(grid, self.mean, self.noise, seed) + self.amplitude * shape
         return pde.ScalarField(grid, np.maximum(data, 0.0), label="density")
+
+
+@dataclass(frozen=True)
+class NoisyAmplitude:
+    """A flat layer of mass rho0 with Gaussian noise in Re psi and Im psi."""
+
+    noise: float = 1e-2
+    """float: standard deviation of Re psi and Im psi"""
+
+    def make(self, grid, seed: int, *, rho0: float) -> FieldCollection:
+        """The state (Re psi, Im psi, rho) on `grid` for this seed."""
+        return OrderParameterPDE.make_state(
+            grid, rho0=rho0, noise=self.noise, seed=seed
+        )
+
+
+@dataclass(frozen=True)
+class AmplitudeBump:
+    """A Gaussian bump of Re psi in the middle of a flat layer of mass rho0."""
+
+    amplitude: float
+    """float: height of the bump of Re psi"""
+    width: float
+    """float: standard deviation of the Gaussian, in length units"""
+
+    def make(self, grid, seed: int, *, rho0: float) -> FieldCollection:
+        """The state (Re psi, Im psi, rho) on `grid` (the seed is not used)."""
+        state = OrderParameterPDE.make_state(grid, rho0=rho0, noise=0.0)
+        middle = np.array([(low + high) / 2 for low, high in grid.axes_bounds])
+        r2 = ((grid.cell_coords - middle) ** 2).sum(axis=-1)
+        state[0].data[...] = self.amplitude * np.exp(-r2 / (2 * self.width**2))
+        return state
+
+
+__all__ = [
+    "AmplitudeBump",
+    "Excitations",
+    "FinalStateOf",
+    "GaussianBump",
+    "NoisyAmplitude",
+    "NoisyFlat",
+    "PatchOf",
+    "RingedBump",
+]
