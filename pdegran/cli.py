@@ -4,10 +4,14 @@ thin over the API."""
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import os
 import sys
 from typing import TYPE_CHECKING
 
-from .scenes import get_scene, registered_scenes
+from .scenes import get_scene
+from .scenes.listing import scene_details, scene_table
+from .scenes.overrides import parse_assignment, split_overrides
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -28,6 +32,7 @@ model (which py-pde's solver integrates in steps of dt)
 
 examples:
   pdegran scenes
+  pdegran scenes hexagons   # description, parameters, expected result, command
   pdegran run squares --out out/squares
   pdegran run hexagons --steps 400 --size 96 --set conditions.0.alpha=6 --movie
   pdegran run hexagons --steps 4000 --out out/hex --resume   # after a kill
@@ -46,17 +51,11 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _assignment(text: str) -> tuple[str, float | int | str]:
-    """Parse KEY=VALUE: a number where VALUE is one, else the name VALUE (the
-    parameter's own check says whether it takes a name, e.g. ``disc=area``)."""
-    key, sep, value = text.partition("=")
-    if not sep or not key or not value:
-        msg = f"expected KEY=VALUE, not {text!r}"
-        raise argparse.ArgumentTypeError(msg)
+    """Parse KEY=VALUE as :func:`~pdegran.scenes.overrides.parse_assignment` does."""
     try:
-        number = float(value)
-    except ValueError:
-        return key, value
-    return key, int(number) if number.is_integer() and "." not in value else number
+        return parse_assignment(text)
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
 
 
 def _positive_int(text: str) -> int:
@@ -107,7 +106,14 @@ def make_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    sub.add_parser("scenes", help="list the registered scenes")
+    scenes = sub.add_parser(
+        "scenes", help="list the registered scenes, or describe one"
+    )
+    scenes.add_argument(
+        "name",
+        nargs="?",
+        help="the scene to describe: parameters, expected result, command",
+    )
     run = sub.add_parser(
         "run",
         help="run a scene and write its results",
@@ -140,9 +146,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = make_parser()
     args = parser.parse_args(argv)
     if args.command == "scenes":
-        for scene in registered_scenes().values():
-            print(scene.summary())
-        return 0
+        return _scenes(parser, args.name)
     if args.command == "sweep":
         return _sweep(parser, args)
 
@@ -168,6 +172,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.exit(130, f"pdegran: {err or 'interrupted'}; continue with --resume\n")
     kinds = ", ".join(f"t={p['t']:g}: {p['kind']}" for p in summary["phases"])
     print(f"{scene.name}: {kinds}; results in {args.out or scene.name}")
+    return 0
+
+
+def _scenes(parser: argparse.ArgumentParser, name: str | None) -> int:
+    """Print the table of the scenes, or the details of the scene `name`."""
+    if name is None:
+        return _print_lines(scene_table())
+    try:
+        scene = get_scene(name)
+    except ValueError as err:
+        parser.exit(2, f"pdegran: error: {err}\n")
+    return _print_lines(scene_details(scene))
+
+
+def _print_lines(lines: Sequence[str]) -> int:
+    """Print `lines` and return 0, also where a pipe (``| head``) closed early."""
+    try:
+        print("\n".join(lines), flush=True)
+    except BrokenPipeError:  # Python's advice: no second error when stdout closes
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     return 0
 
 
@@ -280,21 +304,9 @@ def _sweep_spec(args):
     """The sweep the arguments describe (a ValueError names what is wrong)."""
     from .sweeps import SweepSpec, alpha_range, epsilon_range
 
-    settings = {}
-    conditions: dict[int, dict[str, float]] = {}
-    for key, value in args.set:
-        parts = key.split(".")
-        if len(parts) == 3 and parts[0] == "conditions" and parts[1].isdigit():
-            conditions.setdefault(int(parts[1]), {})[parts[2]] = value
-        elif key in SWEEP_SETTABLE:
-            settings[key] = value
-        else:
-            known = ", ".join([*sorted(SWEEP_SETTABLE), "conditions.<i>.<field>"])
-            msg = f"Unknown parameter {key!r}; known: {known}"
-            raise ValueError(msg)
+    settings, conditions = split_overrides(args.set, sweep_settable())
     if conditions:
-        count = max(conditions) + 1
-        settings["conditions"] = tuple(conditions.get(i, {}) for i in range(count))
+        settings["conditions"] = conditions
     start, stop, count = args.eps
     return SweepSpec(
         epsilons=epsilon_range(start, stop, int(count)),
@@ -306,20 +318,23 @@ def _sweep_spec(args):
     )
 
 
-SWEEP_SETTABLE = frozenset(
-    {
-        "radius",
-        "diffusion",
-        "c",
-        "spacing",
-        "mean",
-        "noise",
-        "settle_rtol",
-        "check_every",
-        "carry_up",
-    }
-)
-"""frozenset: the sweep settings that ``--set`` changes"""
+SWEEP_OPTIONS = {
+    "epsilons": "--eps",
+    "alphas": "--alpha",
+    "steps": "--steps",
+    "size": "--size",
+    "seed": "--seed",
+}
+"""dict: the :class:`~pdegran.sweeps.SweepSpec` fields that options of their own set"""
+
+
+def sweep_settable() -> frozenset[str]:
+    """The :class:`~pdegran.sweeps.SweepSpec` fields that ``--set`` changes: all but
+    those of :data:`SWEEP_OPTIONS` and the conditions (``conditions.<i>.<field>``)."""
+    from .sweeps import SweepSpec
+
+    names = {f.name for f in dataclasses.fields(SweepSpec)}
+    return frozenset(names - set(SWEEP_OPTIONS) - {"conditions"})
 
 
 def _sweep(parser: argparse.ArgumentParser, args) -> int:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -11,16 +12,93 @@ import numpy as np
 import pde
 import pytest
 
-from pdegran.cli import main
-from pdegran.scenes import registered_scenes
+from pdegran.cli import SWEEP_EPILOG, SWEEP_OPTIONS, main, make_parser, sweep_settable
+from pdegran.scenes import (
+    CoupledMapScene,
+    GranularScene,
+    OrderParameterScene,
+    get_scene,
+    registered_scenes,
+)
+from pdegran.scenes.listing import WIDTH, grid_text
+from pdegran.sweeps import SweepSpec
+
+MODELS = {
+    GranularScene: "Ko-Jeong-Moon map",
+    CoupledMapScene: "continuum coupled map",
+    OrderParameterScene: "order-parameter model",
+}
 
 
-def test_scenes_lists_each_scene(capsys):
-    """One line per registered scene."""
+def test_scenes_lists_each_scene_once_under_its_model(capsys):
+    """A heading per model, one line per scene (name, figure, shows, grid), every
+    line within 100 columns."""
     assert main(["scenes"]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert len(lines) == len(registered_scenes())
-    assert any(line.startswith("hexagons") for line in lines)
+    assert max(len(line) for line in lines) <= WIDTH == 100
+    headings = [line for line in lines if line and not line.startswith(" ")]
+    assert headings[:3] == list(MODELS.values())
+    assert headings[3].startswith("pdegran scenes NAME")
+    heading, listed = None, []
+    for line in lines:
+        if line in MODELS.values():
+            heading = line
+        elif line.startswith("  "):
+            name = line.split()[0]
+            scene = get_scene(name)
+            assert heading == MODELS[type(scene)]
+            assert scene.figure in line
+            assert scene.shows in line
+            assert line.endswith(grid_text(scene))
+            listed.append(name)
+    assert sorted(listed) == sorted(registered_scenes())
+
+
+@pytest.mark.parametrize("name", sorted(registered_scenes()))
+def test_scenes_name_describes_the_scene(capsys, name):
+    """Description, parameters, expected result, trackers and the command that
+    reproduces it, which the parser takes; every line within 100 columns."""
+    scene = get_scene(name)
+    assert main(["scenes", name]) == 0
+    text = capsys.readouterr().out
+    lines = text.splitlines()
+    assert max(len(line) for line in lines) <= WIDTH
+    assert lines[0].startswith(f"{name}: {MODELS[type(scene)]}")
+    description = lines[1 : lines.index("")]
+    assert " ".join(line.strip() for line in description) == scene.description
+    assert f"steps {scene.steps} " in " ".join(text.split())
+    assert f"kind {scene.expected} " in " ".join(text.split())
+    for tracker in scene.trackers:
+        assert f"{tracker} ({tracker}.json)" in text
+    command = lines[lines.index("run") + 1].split()
+    assert command[:4] == ["pdegran", "run", name, "--out"]
+    args = make_parser().parse_args(command[1:])
+    assert (args.scene, args.out) == (name, name)
+
+
+def test_scenes_name_shows_conditions_and_structure(capsys):
+    """Each condition by the key that sets it, the oscillons a scene ends with, and
+    the parameters of the model and of how the map is computed."""
+    assert main(["scenes", "hexagons"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "conditions.0 alpha=5 epsilon=-3 conditions.1 alpha=5 epsilon=3" in text
+    for part in (
+        "radius 6",
+        "diffusion 3.65",
+        "c 0.7",
+        "disc lattice",
+        "dtype float64",
+    ):
+        assert part in text
+    assert main(["scenes", "oscillon-chain"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "3 oscillons (chain)" in text
+    assert "seeds 0, 1, 3 of 0 to 4" in text
+    assert "initial PatchOf(source=squares, width=4, steps=200, center=cell)" in text
+    assert main(["scenes", "ta-oscillon"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "steps 500 units of time" in text
+    assert "changes all but solver, backend, initial)" in text
 
 
 def test_module_entry_point_runs():
@@ -134,18 +212,41 @@ def test_run_of_the_coupled_map(tmp_path):
         (["run", "ta-stripes", "--set", "dt=1"], "above the stability limit"),
         (["run", "ta-stripes", "--set", "conditions.0.r=1"], "Unknown parameter"),
         (["frobnicate"], "invalid choice"),
+        (["scenes", "no-such-scene"], "Unknown scene 'no-such-scene'"),
+        (["scenes", "squares", "hexagons"], "unrecognized arguments"),
+        (["sweep", "--set", "foo=1"], "Unknown parameter 'foo'; known: c, carry_up"),
+        (["sweep", "--set", "steps=5"], "Unknown parameter 'steps'"),  # --steps
+        (["sweep", "--set", "conditions.x.alpha=1"], "the index of a condition"),
     ],
 )
 def test_errors_print_one_line_and_exit_2(tmp_path, capsys, argv, message):
     """Bad arguments: one clear line on stderr, status 2, nothing written."""
     out = tmp_path / "out"
     with pytest.raises(SystemExit) as exc:
-        main([*argv, "--out", str(out)] if argv[0] == "run" else argv)
+        main([*argv, "--out", str(out)] if argv[0] in ("run", "sweep") else argv)
     assert exc.value.code == 2
     err = capsys.readouterr().err.strip()
     assert message in err
     assert len(err.splitlines()) == 1
     assert not out.exists()
+
+
+def test_sweep_settings_are_the_fields_of_the_sweep(capsys):
+    """--set takes every field of SweepSpec but those with options of their own and
+    the conditions; the help names each of them and each of the options."""
+    fields = {f.name for f in dataclasses.fields(SweepSpec)}
+    settable = sweep_settable()
+    assert set(SWEEP_OPTIONS) <= fields
+    assert settable | set(SWEEP_OPTIONS) | {"conditions"} == fields
+    assert not settable & set(SWEEP_OPTIONS)
+    assert {"radius", "c", "settle_rtol", "carry_up"} <= settable
+    for name in settable:
+        assert f"{name}=" in SWEEP_EPILOG
+    with pytest.raises(SystemExit):
+        main(["sweep", "--help"])
+    text = capsys.readouterr().out
+    for option in SWEEP_OPTIONS.values():
+        assert f"{option} " in text
 
 
 def test_movie_without_ffmpeg_fails_before_running(tmp_path, capsys, monkeypatch):

@@ -4,7 +4,9 @@
 overrides, the registry); each model's scenes sit in a module of their own:
 :mod:`~pdegran.scenes.granular` (Ko, Jeong and Moon), :mod:`~pdegran.scenes.coupled_map`
 (``ccm-*``, Venkataramani and Ott) and :mod:`~pdegran.scenes.order_parameter`
-(``ta-*``, Tsimring and Aranson).
+(``ta-*``, Tsimring and Aranson). :mod:`~pdegran.scenes.overrides` parses overrides
+(``alpha=5``, ``conditions.<i>.<field>``) for the scenes and the command line;
+:mod:`~pdegran.scenes.listing` lists the scenes for ``pdegran scenes``.
 """
 
 from __future__ import annotations

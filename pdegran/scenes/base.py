@@ -15,6 +15,7 @@ grid, which the tests use.
 from __future__ import annotations
 
 import dataclasses
+import re
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar
@@ -25,6 +26,7 @@ import pde
 from ..core.validation import check_finite_number
 from ..initial import cut_patch, gaussian_bump, initial_state
 from ..trackers import MassTracker
+from .overrides import condition_key, unknown_parameter
 
 if TYPE_CHECKING:
     from pde import ScalarField
@@ -151,6 +153,10 @@ class SceneBase(ABC):
     """int: a smaller grid that still shows the result (None: do not shrink)"""
     figure: str = ""
     """str: the paper's figure the scene reproduces"""
+    shows: str = ""
+    """str: what the scene shows, in a few words for the listing of the scenes (at most
+    :data:`~pdegran.scenes.listing.SHOWS_WIDTH` characters); the description's first
+    clause where empty"""
     trackers: tuple[str, ...] = ()
     """tuple: names of further trackers the scene's runs use"""
 
@@ -166,6 +172,8 @@ class SceneBase(ABC):
     condition_fields: ClassVar[frozenset[str]] = frozenset()
     """frozenset: condition fields that an override sets on every condition (all
     fields of one condition are reached with ``conditions.<i>.<field>``)"""
+    model_title: ClassVar[str] = "other models"
+    """str: the model, as the listing of the scenes heads its group"""
     discrete_time: ClassVar[bool] = True
     """bool: whether the model is a map, whose time counts collisions (False for a
     continuous-time model, whose phases are all present at one time)"""
@@ -254,7 +262,7 @@ class SceneBase(ABC):
         return scene
 
     def _override(self, key: str, value: Any) -> SceneBase:
-        """A copy with one parameter changed."""
+        """A copy with one parameter changed (keys as :mod:`.overrides` reads them)."""
         if key in self.settable:  # the scene's own, e.g. R for conditions without one
             return dataclasses.replace(self, **{key: self._check_field(key, value)})
         if key in self.condition_fields:  # every condition
@@ -262,21 +270,17 @@ class SceneBase(ABC):
                 dataclasses.replace(cond, **{key: value}) for cond in self.conditions
             )
             return dataclasses.replace(self, conditions=conditions)
-        parts = key.split(".")
-        if len(parts) == 3 and parts[0] == "conditions" and self.conditions:
-            index = _condition_index(parts[1], len(self.conditions))
+        target = condition_key(key, len(self.conditions)) if self.conditions else None
+        if target is not None:
+            index, name = target
             conditions = list(self.conditions)
-            per_condition = {f.name for f in dataclasses.fields(conditions[index])}
-            if parts[2] in per_condition:
+            if name in {f.name for f in dataclasses.fields(conditions[index])}:
                 conditions[index] = dataclasses.replace(
-                    conditions[index], **{parts[2]: value}
+                    conditions[index], **{name: value}
                 )
                 return dataclasses.replace(self, conditions=tuple(conditions))
-        known = sorted(self.settable | self.condition_fields)
-        if self.conditions:
-            known.append("conditions.<i>.<field>")
-        msg = f"Unknown parameter {key!r}; known: {', '.join(known)}"
-        raise ValueError(msg)
+        known = self.settable | self.condition_fields
+        raise unknown_parameter(key, known, conditions=bool(self.conditions))
 
     def _check_field(self, key: str, value: Any) -> Any:
         """Check a scene field's new value (the model checks its own parameters)."""
@@ -294,16 +298,11 @@ class SceneBase(ABC):
         return int(value)
 
     def summary(self) -> str:
-        """One line for listings."""
-        return f"{self.name:<20} {self.figure:<10} {self.description.splitlines()[0]}"
-
-
-def _condition_index(text: str, count: int) -> int:
-    """The condition index in ``conditions.<i>.<field>``."""
-    if not text.isdigit() or int(text) >= count:
-        msg = f"conditions.{text}: the scene has conditions 0..{count - 1}"
-        raise ValueError(msg)
-    return int(text)
+        """What the scene shows, in a few words: :attr:`shows`, or where that is
+        empty the description up to its first colon or semicolon."""
+        if self.shows:
+            return self.shows
+        return re.split(r"[:;]", self.description, maxsplit=1)[0].strip()
 
 
 _SCENES: dict[str, SceneBase] = {}

@@ -36,6 +36,7 @@ class CoupledMapScene(SceneBase):
         "beta": {"minimum": 0.0}
     }
     condition_fields: ClassVar[frozenset[str]] = frozenset({"r"})
+    model_title: ClassVar[str] = "continuum coupled map"
 
     def make_equation(self) -> CoupledMapPDE:
         """The model of the scene."""
@@ -50,6 +51,7 @@ register_scene(
     CoupledMapScene(
         name="ccm-stripes",
         figure="VO98",
+        shows="period-2 stripes just above onset",
         description=(
             "period-2 stripes just above onset (beta 2, r 1.6; the flat state is "
             "unstable for r > 1.556) from noise; 128^2 at dx 0.5 holds ten "
@@ -79,6 +81,7 @@ register_scene(
     CoupledMapScene(
         name="ccm-hexagons",
         figure="VO98",
+        shows="a hexagonal lattice of period-2 oscillons",
         description=(
             "a hexagonal lattice of period-2 oscillons (cells) below onset (beta 4, "
             "r 1.3 < r_c = 1.416): the disordered state grown from noise at r 1.8 in "
@@ -99,6 +102,7 @@ register_scene(
     CoupledMapScene(
         name="ccm-oscillon",
         figure="VO98",
+        shows="a single period-2 oscillon below onset",
         description=(
             "a single period-2 oscillon below onset (beta 4, r 1.38 < r_c = 1.416), "
             "grown from a Gaussian bump (height 1, width 1) on xi = 1.8; the flat "

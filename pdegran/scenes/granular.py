@@ -73,6 +73,7 @@ class GranularScene(SceneBase):
         "c": {"minimum": 0.0},
     }
     condition_fields: ClassVar[frozenset[str]] = frozenset({"alpha", "epsilon"})
+    model_title: ClassVar[str] = "Ko-Jeong-Moon map"
 
     def make_equation(self) -> GranularPDE:
         """The model of the scene."""
@@ -111,6 +112,7 @@ register_scene(
     GranularScene(
         name="squares",
         figure="Fig. 2a/3a",
+        shows="f/2 squares from a flat layer at high mobility",
         description=(
             "f/2 squares from a flat layer at high mobility (alpha 3, eps -3); 64^2 "
             "holds four wavelengths, enough for 10 of 10 seeds to give squares by step "
@@ -127,6 +129,7 @@ register_scene(
     GranularScene(
         name="stripes",
         figure="Fig. 2b/3b",
+        shows="f/2 labyrinthine stripes at low mobility",
         description=(
             "f/2 labyrinthine stripes at low mobility (alpha 11, eps +3); 96^2 is the "
             "smallest grid where they are labyrinthine, on 48^2 they are straight but "
@@ -146,6 +149,7 @@ register_scene(
     GranularScene(
         name="hexagons",
         figure="Figs. 5-6",
+        shows="hexagons from alternating high and low mobility",
         description=(
             "hexagons from alternating high (5, -3) and low (5, +3) mobility: the peak "
             "phase after the eps = -3 step, the cellular phase after eps = +3; 56^2 "
@@ -163,6 +167,7 @@ register_scene(
     GranularScene(
         name="localized-hexagons",
         figure="Fig. 7",
+        shows="a localized hexagonal structure that stays",
         description=(
             "a localized hexagonal structure (a peak with a ring of about six) that "
             "stays, at alpha 1.1 alternating eps -3/+3 as in the paper, cut from a "
@@ -183,6 +188,7 @@ register_scene(
     GranularScene(
         name="nucleation",
         figure="Fig. 8",
+        shows="growth of the localized hexagonal structure",
         description=(
             "growth of the localized hexagonal structure of 'localized-hexagons' with "
             "alpha raised from 1.1 to 1.5: new oscillons of the same phase nucleate on "
@@ -202,6 +208,7 @@ register_scene(
     GranularScene(
         name="oscillon-chain",
         figure="Sec. III",
+        shows="a localized chain of period-2 oscillons",
         description=(
             "a localized chain of period-2 oscillons in the hysteresis band of a "
             "single high-mobility condition (alpha 0.40, eps -3), cut from squares "
@@ -227,6 +234,7 @@ register_scene(
     GranularScene(
         name="oscillon",
         figure="Sec. III",
+        shows="a single period-2 oscillon",
         description=(
             "a single period-2 oscillon (a peak, then a crater in a bright ring) at "
             "alpha 1.105, eps -1 from a Gaussian bump (10, sigma 3.5); it stays for "
@@ -247,6 +255,7 @@ register_scene(
     GranularScene(
         name="dipole",
         figure="Sec. III",
+        shows="a dipole: two bound oscillons of opposite phase",
         description=(
             "a dipole: two bound period-2 oscillons of opposite phase, 7 apart, at "
             "alpha 1.0075, eps -1, from a bump and a crater 9 apart (15, sigma 2.5); "
@@ -268,6 +277,7 @@ register_scene(
     GranularScene(
         name="tetramer",
         figure="Sec. III",
+        shows="a triangular tetramer of period-2 oscillons",
         description=(
             "a triangular tetramer: one period-2 oscillon with three of the opposite "
             "phase around it, 7.7 away at 120 degrees, at alpha 0.60, eps -2, from a "
@@ -290,6 +300,7 @@ register_scene(
     GranularScene(
         name="oscillon-nucleation",
         figure="Sec. III",
+        shows="growth past the upper stability limit at eps < 0",
         description=(
             "growth past the upper stability limit at eps < 0: the settled tetramer "
             "of 'tetramer' (alpha 0.60) with alpha raised to 0.76 nucleates new "
@@ -311,6 +322,7 @@ register_scene(
     GranularScene(
         name="oscillon-elongation",
         figure="Sec. III",
+        shows="an oscillon elongates into stripes at eps > 0",
         description=(
             "growth at eps > 0, where the search found no stable oscillon: a "
             "Gaussian bump (20, sigma 3.5) at alpha 3.85, eps +3 is a single "

@@ -105,6 +105,7 @@ class OrderParameterScene(SceneBase):
         "dt": {"minimum": 0.0, "strict": True},
     }
     discrete_time: ClassVar[bool] = False
+    model_title: ClassVar[str] = "order-parameter model"
 
     def make_equation(self) -> OrderParameterPDE:
         """The model of the scene."""
@@ -159,6 +160,7 @@ register_scene(
     OrderParameterScene(
         name="ta-stripes",
         figure="TA97",
+        shows="standing rolls 5 % above threshold",
         description=(
             "standing rolls (stripes of Re psi) 5 % above threshold (omega 3, rho0 "
             "0.5, kappa = alpha rho0 / beta = 0.5); 36^2 at dx pi/3 holds six "
@@ -179,6 +181,7 @@ register_scene(
     OrderParameterScene(
         name="ta-squares",
         figure="TA97",
+        shows="squares 2 % above threshold at kappa 1.2",
         description=(
             "squares 2 % above threshold at kappa 1.2 (omega 3, rho0 0.5) from noise "
             "on 36^2, by t = 500; seeds 0, 2 and 3 give squares, 1 and 4 mixed states "
@@ -200,6 +203,7 @@ register_scene(
     OrderParameterScene(
         name="ta-oscillon",
         figure="TA97",
+        shows="a stationary oscillon 8 % below threshold",
         description=(
             "a stationary oscillon 8 % below threshold (omega 2, rho0 1, kappa 5: "
             "subcritical) grown from a bump of Re psi; the grains leave it and rho "
