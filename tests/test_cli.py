@@ -93,8 +93,13 @@ def test_scenes_name_shows_conditions_and_structure(capsys):
     assert main(["scenes", "oscillon-chain"]) == 0
     text = " ".join(capsys.readouterr().out.split())
     assert "3 oscillons (chain)" in text
-    assert "seeds 0, 1, 3 of 0 to 4" in text
+    assert "it stays for seeds 0, 1, 3 (of 0 to 4)" in text
     assert "initial PatchOf(source=squares, width=4, steps=200, center=cell)" in text
+    assert main(["scenes", "dipole"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "2 oscillons (dipole)" in text
+    assert "it stays for seeds 0 to 4 (of 0 to 4)" in text
+    assert "offsets=((-4.5, 0), (4.5, 0)), phases=(1, -1)," in text
     assert main(["scenes", "ta-oscillon"]) == 0
     text = " ".join(capsys.readouterr().out.split())
     assert "steps 500 units of time" in text

@@ -67,7 +67,8 @@ def value_text(value: Any) -> str:
     if isinstance(value, float):
         return f"{round(value, 10) + 0.0:.6g}"
     if isinstance(value, (tuple, list)):
-        return "(" + ", ".join(value_text(v) for v in value) + ")"
+        one = "," if len(value) == 1 else ""  # as Python writes a 1-tuple
+        return "(" + ", ".join(value_text(v) for v in value) + one + ")"
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         return f"{type(value).__name__}({fields_text(value, ', ')})"
     return str(value)
@@ -174,9 +175,11 @@ def scene_expectation(scene: SceneBase) -> list[tuple[str, str]]:
     if structure is not None:
         plural = "s" if structure.count != 1 else ""
         seeds = ", ".join(str(s) for s in structure.survives)
+        if tuple(structure.survives) == (0, 1, 2, 3, 4):
+            seeds = "0 to 4"
         text = (
             f"{structure.count} oscillon{plural} ({structure.arrangement}) over two "
-            f"consecutive steps; it stays for seeds {seeds} of 0 to 4"
+            f"consecutive steps; it stays for seeds {seeds} (of 0 to 4)"
         )
         items.append(("structure", text))
     return items

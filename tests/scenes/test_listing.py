@@ -102,11 +102,10 @@ def test_details_name_the_parameters_as_overrides_take_them():
                 value = getattr(scene, label)
                 assert scene.with_overrides(**{label: value}) == scene
             elif label.startswith("conditions."):
-                index = int(label.split(".")[1])
-                key = f"{label}.{next(iter(scene.condition_fields))}"
-                field = key.rsplit(".", 1)[1]
-                value = getattr(scene.conditions[index], field)
-                assert scene.with_overrides(**{key: value}) == scene
+                condition = scene.conditions[int(label.split(".")[1])]
+                for field in scene.condition_fields:
+                    value = getattr(condition, field)
+                    assert scene.with_overrides(**{f"{label}.{field}": value}) == scene
             else:
                 assert label in {"initial", "solver", "backend"}
 
@@ -136,4 +135,5 @@ def test_grids_and_values():
     assert value_text(-4.999999999999997) == "-5"
     assert value_text(6.123233995736766e-16) == "0"
     assert value_text(((0.0, 1.0), (2, 3))) == "((0, 1), (2, 3))"
+    assert value_text(((0.0, 0.0),)) == "((0, 0),)"
     assert value_text(FinalStateOf("tetramer")) == "FinalStateOf(source=tetramer)"
