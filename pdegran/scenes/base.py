@@ -1,10 +1,11 @@
-"""Named presets of simulations, and the registry that finds them by name.
+"""The base of scenes: named presets of simulations, declared as data.
 
 A scene is declarative: grid, initial condition, the model and its parameters (for map
 models the conditions applied in turn), number of steps, trackers, and the pattern it
 is expected to show. :class:`SceneBase` holds what every model's scenes share (grid,
-initial state, overrides, registry); each model's scene class adds its parameters and
-builds its equation. Built-in scenes use the smallest grid and step count that still
+initial state, overrides, solving); each model's scene class adds its parameters and
+builds its equation; the registry (:mod:`~pdegran.scenes.registry`) finds them by
+name. Built-in scenes use the smallest grid and step count that still
 shows their result (the description says what it shows and where the discretization
 differs from the paper). Scenes with a `quick_size` still show it on that smaller
 grid, which the tests use.
@@ -15,6 +16,7 @@ grid, which the tests use.
 from __future__ import annotations
 
 import dataclasses
+import re
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar
@@ -23,98 +25,12 @@ import numpy as np
 import pde
 
 from ..core.validation import check_finite_number
-from ..initial import cut_patch, gaussian_bump, initial_state
 from ..trackers import MassTracker
+from .initial import NoisyFlat
+from .overrides import condition_key, unknown_parameter
 
 if TYPE_CHECKING:
-    from pde import ScalarField
-    from pde.pdes.base import PDEBase
-
-
-@dataclass(frozen=True)
-class NoisyFlat:
-    """The paper's initial condition: flat with uniform noise in [-noise, noise]."""
-
-    mean: float = 10.0
-    """float: mean density sigma_0"""
-    noise: float = 1e-3
-    """float: half-width of the uniform deviations"""
-
-    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
-        """The density on `grid` for this seed."""
-        return initial_state(grid, mean=self.mean, noise=self.noise, seed=seed)
-
-
-@dataclass(frozen=True)
-class GaussianBump:
-    """A flat layer with a Gaussian bump in the middle, as
-    :func:`~pdegran.gaussian_bump` makes it."""
-
-    amplitude: float
-    """float: height of the bump above the mean"""
-    width: float
-    """float: standard deviation of the Gaussian, in length units"""
-    mean: float = 10.0
-    """float: value far from the bump"""
-
-    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
-        """The field on `grid` (the seed is not used)."""
-        return gaussian_bump(
-            grid, amplitude=self.amplitude, width=self.width, mean=self.mean
-        )
-
-
-@dataclass(frozen=True)
-class FinalStateOf:
-    """The final state of another scene, run on the same grid with the same seed.
-
-    A scene that starts from it continues the source's condition cycle when the
-    source runs an even number of steps (both start with ``conditions[0]``).
-    """
-
-    source: str | SceneBase
-    """str or :class:`SceneBase`: the scene to run, or the name of a registered one"""
-    steps: int | None = None
-    """int: steps of the source run; the source scene's own by default"""
-
-    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
-        """The density on `grid` for this seed."""
-        source = self.source
-        if isinstance(source, str):
-            source = get_scene(source)
-        steps = source.steps if self.steps is None else self.steps
-        return source.solve(source.prepare(source.initial.make(grid, seed)), steps)
-
-
-@dataclass(frozen=True)
-class PatchOf:
-    """A patch cut from the pattern of another scene, on a flat background.
-
-    The source scene runs on the same grid with the same seed; the patch is cut with a
-    Gaussian window of standard deviation `width` around the source's highest density
-    (``center="peak"``) or its lowest (``center="cell"``), on the pattern's mean.
-    """
-
-    source: str | SceneBase
-    """str or :class:`SceneBase`: the scene whose pattern is cut, or its name"""
-    width: float
-    """float: standard deviation of the Gaussian window, in length units"""
-    steps: int | None = None
-    """int: steps of the source run; the source scene's own by default"""
-    center: str = "peak"
-    """str: "peak" centres the patch on the highest density, "cell" on the lowest"""
-
-    def __post_init__(self) -> None:
-        if self.center not in {"peak", "cell"}:
-            msg = f"center must be 'peak' or 'cell', not {self.center!r}"
-            raise ValueError(msg)
-
-    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
-        """The density on `grid` for this seed."""
-        pattern = FinalStateOf(self.source, self.steps).make(grid, seed)
-        pick = np.argmax if self.center == "peak" else np.argmin
-        index = np.unravel_index(pick(pattern.data), pattern.data.shape)
-        return cut_patch(pattern, width=self.width, center=grid.cell_coords[index])
+    from ..models.base import PatternModel
 
 
 @dataclass(frozen=True)
@@ -143,7 +59,7 @@ class SceneBase(ABC):
     seed: int = 0
     """int: seed of the initial noise"""
     initial: Any = field(default_factory=NoisyFlat)
-    """object: the initial condition, an object with ``make(grid, seed) -> field``"""
+    """initial condition: an object with ``make(grid, seed) -> field``"""
     expected: str = "flat"
     """str: the kind :func:`~pdegran.analysis.classify` gives for the final state"""
     grows: bool = False
@@ -152,6 +68,10 @@ class SceneBase(ABC):
     """int: a smaller grid that still shows the result (None: do not shrink)"""
     figure: str = ""
     """str: the paper's figure the scene reproduces"""
+    shows: str = ""
+    """str: what the scene shows, in a few words for the listing of the scenes (at most
+    :data:`~pdegran.scenes.listing.SHOWS_WIDTH` characters); the description's first
+    clause where empty"""
     trackers: tuple[str, ...] = ()
     """tuple: names of further trackers the scene's runs use"""
 
@@ -167,22 +87,25 @@ class SceneBase(ABC):
     condition_fields: ClassVar[frozenset[str]] = frozenset()
     """frozenset: condition fields that an override sets on every condition (all
     fields of one condition are reached with ``conditions.<i>.<field>``)"""
+    model_title: ClassVar[str] = "other models"
+    """str: the model, as the listing of the scenes heads its group"""
     discrete_time: ClassVar[bool] = True
     """bool: whether the model is a map, whose time counts collisions (False for a
     continuous-time model, whose phases are all present at one time)"""
 
     @abstractmethod
-    def make_equation(self) -> PDEBase:
+    def make_equation(self) -> PatternModel:
         """The model of the scene."""
 
-    def check(self, state, eq: PDEBase) -> None:
+    def check(self, state, eq: PatternModel) -> None:
         """Validate the state and the parameters before anything is written.
 
-        Map models build their steps, which checks grid, state and parameters.
+        Args:
+            state: The initial state
+            eq (:class:`~pdegran.models.base.PatternModel`): The scene's model, which
+                checks grid, state and parameters (:meth:`check_state`)
         """
-        make_steps = getattr(eq, "make_steps", None)
-        if make_steps is not None:
-            make_steps(state)
+        eq.check_state(state)
 
     def solve_arguments(self) -> dict[str, Any]:
         """Further arguments of the model's ``solve`` (e.g. dt and solver)."""
@@ -231,7 +154,7 @@ class SceneBase(ABC):
         length = self.size * self.spacing
         return pde.CartesianGrid([[0, length], [0, length]], self.size, periodic=True)
 
-    def create(self, **overrides: Any) -> tuple[Any, PDEBase]:
+    def create(self, **overrides: Any) -> tuple[Any, PatternModel]:
         """The initial state and the equation, after applying `overrides`.
 
         Args:
@@ -255,7 +178,7 @@ class SceneBase(ABC):
         return scene
 
     def _override(self, key: str, value: Any) -> SceneBase:
-        """A copy with one parameter changed."""
+        """A copy with one parameter changed (keys as :mod:`.overrides` reads them)."""
         if key in self.settable:  # the scene's own, e.g. R for conditions without one
             return dataclasses.replace(self, **{key: self._check_field(key, value)})
         if key in self.condition_fields:  # every condition
@@ -263,21 +186,17 @@ class SceneBase(ABC):
                 dataclasses.replace(cond, **{key: value}) for cond in self.conditions
             )
             return dataclasses.replace(self, conditions=conditions)
-        parts = key.split(".")
-        if len(parts) == 3 and parts[0] == "conditions" and self.conditions:
-            index = _condition_index(parts[1], len(self.conditions))
+        target = condition_key(key, len(self.conditions)) if self.conditions else None
+        if target is not None:
+            index, name = target
             conditions = list(self.conditions)
-            per_condition = {f.name for f in dataclasses.fields(conditions[index])}
-            if parts[2] in per_condition:
+            if name in {f.name for f in dataclasses.fields(conditions[index])}:
                 conditions[index] = dataclasses.replace(
-                    conditions[index], **{parts[2]: value}
+                    conditions[index], **{name: value}
                 )
                 return dataclasses.replace(self, conditions=tuple(conditions))
-        known = sorted(self.settable | self.condition_fields)
-        if self.conditions:
-            known.append("conditions.<i>.<field>")
-        msg = f"Unknown parameter {key!r}; known: {', '.join(known)}"
-        raise ValueError(msg)
+        known = self.settable | self.condition_fields
+        raise unknown_parameter(key, known, conditions=bool(self.conditions))
 
     def _check_field(self, key: str, value: Any) -> Any:
         """Check a scene field's new value (the model checks its own parameters)."""
@@ -295,47 +214,11 @@ class SceneBase(ABC):
         return int(value)
 
     def summary(self) -> str:
-        """One line for listings."""
-        return f"{self.name:<20} {self.figure:<10} {self.description.splitlines()[0]}"
+        """What the scene shows, in a few words: :attr:`shows`, or where that is
+        empty the description up to its first colon or semicolon."""
+        if self.shows:
+            return self.shows
+        return re.split(r"[:;]", self.description, maxsplit=1)[0].strip()
 
 
-def _condition_index(text: str, count: int) -> int:
-    """The condition index in ``conditions.<i>.<field>``."""
-    if not text.isdigit() or int(text) >= count:
-        msg = f"conditions.{text}: the scene has conditions 0..{count - 1}"
-        raise ValueError(msg)
-    return int(text)
-
-
-_SCENES: dict[str, SceneBase] = {}
-
-
-def register_scene(scene: SceneBase, *, replace: bool = False) -> SceneBase:
-    """Add `scene` to the registry, so :func:`get_scene` and the CLI find it.
-
-    Args:
-        scene (:class:`SceneBase`): The preset
-        replace (bool): Whether an existing scene of that name may be replaced
-
-    Returns:
-        :class:`SceneBase`: the scene
-    """
-    if scene.name in _SCENES and not replace:
-        msg = f"A scene named {scene.name!r} exists; pass replace=True to replace it"
-        raise ValueError(msg)
-    _SCENES[scene.name] = scene
-    return scene
-
-
-def get_scene(name: str) -> SceneBase:
-    """The registered scene called `name`."""
-    try:
-        return _SCENES[name]
-    except KeyError:
-        msg = f"Unknown scene {name!r}; registered scenes: {', '.join(sorted(_SCENES))}"
-        raise ValueError(msg) from None
-
-
-def registered_scenes() -> dict[str, SceneBase]:
-    """All registered scenes by name."""
-    return dict(_SCENES)
+__all__ = ["SceneBase"]
