@@ -203,10 +203,20 @@ def _import(path: str):
 
 
 def _home(aliases: dict[str, str], path: str) -> str | None:
-    """The documented path of `path`, also for an attribute of an aliased object."""
+    """The documented path of `path`, also for an attribute of an aliased object or
+    one that a documented class inherits from a documented base class."""
     parts = path.split(".")
     for end in range(len(parts), 0, -1):
         home = aliases.get(".".join(parts[:end]))
-        if home is not None:
-            return ".".join([home, *parts[end:]])
+        if home is None:
+            continue
+        if end == len(parts) - 1:  # an attribute: where is it defined?
+            cls = _import(".".join(parts[:end]))
+            for base in getattr(cls, "__mro__", ()):
+                if parts[-1] in vars(base):
+                    owner = aliases.get(f"{base.__module__}.{base.__qualname__}")
+                    if base is not cls and owner is not None:
+                        return f"{owner}.{parts[-1]}"
+                    break
+        return ".".join([home, *parts[end:]])
     return None

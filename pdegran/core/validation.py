@@ -161,7 +161,7 @@ def check_real_field(data: np.ndarray, name: str) -> np.ndarray:
 
 
 OptionCheck = Callable[[Any, str], Any]
-"""A check of a named option: ``check(value, name) -> value``."""
+"""callable: a check of a named option, ``check(value, name) -> value``"""
 
 
 def positive_number(value: Any, name: str) -> float:

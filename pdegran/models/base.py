@@ -152,12 +152,12 @@ class Onset:
 
     @property
     def wavenumber(self) -> float:
-        """float: |k| of the critical mode"""
+        """float: ``|k|`` of the critical mode"""
         return float(np.hypot(*self.wavevector))
 
     @property
     def wavelength(self) -> float:
-        """float: 2 pi / |k| of the critical mode (inf for the uniform mode)"""
+        """float: ``2 pi / |k|`` of the critical mode (inf for the uniform mode)"""
         k = self.wavenumber
         return 2 * np.pi / k if k > 0 else math.inf
 
@@ -240,7 +240,7 @@ class PatternModel:
     def critical_wavenumber(
         self, grid: CartesianGrid | None = None, **flat: float
     ) -> float:
-        """|k| of the mode that grows first (that of :meth:`flat_onset`)."""
+        """``|k|`` of the mode that grows first (that of :meth:`flat_onset`)."""
         return self.flat_onset(grid, **flat).wavenumber
 
 

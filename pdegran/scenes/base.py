@@ -59,7 +59,7 @@ class SceneBase(ABC):
     seed: int = 0
     """int: seed of the initial noise"""
     initial: Any = field(default_factory=NoisyFlat)
-    """initial condition: an object with ``make(grid, seed) -> field``"""
+    """object: the initial condition, an object with ``make(grid, seed) -> field``"""
     expected: str = "flat"
     """str: the kind :func:`~pdegran.analysis.classify` gives for the final state"""
     grows: bool = False
@@ -103,7 +103,8 @@ class SceneBase(ABC):
         Args:
             state: The initial state
             eq (:class:`~pdegran.models.base.PatternModel`): The scene's model, which
-                checks grid, state and parameters (:meth:`check_state`)
+                checks grid, state and parameters
+                (:meth:`~pdegran.models.base.PatternModel.check_state`)
         """
         eq.check_state(state)
 

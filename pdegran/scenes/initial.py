@@ -54,7 +54,8 @@ class NoisyFlat:
 
 @dataclass(frozen=True)
 class GaussianBump:
-    """A flat layer with a Gaussian bump in the middle (as :func:`gaussian_bump`)."""
+    """A flat layer with a Gaussian bump in the middle, as
+    :func:`~pdegran.gaussian_bump` makes it."""
 
     amplitude: float
     """float: height of the bump above the mean"""
