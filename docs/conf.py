@@ -9,6 +9,7 @@ Build it (warnings are errors, every cross-reference checked, no network)::
 from __future__ import annotations
 
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -127,7 +128,65 @@ html_title = f"pdegran {release}"
 html_static_path: list[str] = []
 html_show_sourcelink = True
 
+# --- results pages: each study's README.md (studies/<name>/) where it exists
+STUDIES = ROOT / "studies"
+STUDY_PAGES = {
+    "results/phase_diagram": "phase_diagram",
+    "results/speed_accuracy": "speed_accuracy",
+    "results/stability_map": "stability_map",
+    "results/float32_drift": "float32_drift",
+    "results/oscillon_search": "oscillon_search",
+}
+
+
+LINK = re.compile(r"(!?\[[^\]]*\])\(([^)\s]+)\)")
+"""a Markdown link or image: ``[text](target)``, ``![alt](target)``"""
+
+
+def _study_link(study: str, match: re.Match) -> str:
+    """A link of a study's README, as the results page that shows it needs it."""
+    label, target = match.groups()
+    if re.match(r"[a-z]+:|#|/", target):  # a URL, an anchor or an absolute path
+        return match.group(0)
+    path, _, anchor = target.partition("#")
+    file = (STUDIES / study / path).resolve()
+    anchor = f"#{anchor}" if anchor else ""
+    pages = {STUDIES / name / "README.md": page for page, name in STUDY_PAGES.items()}
+    if file in pages:  # another study: its results page
+        return f"{label}(/{pages[file]}.md{anchor})"
+    if file.suffix == ".md" and file.is_relative_to(DOCS):  # a page of these docs
+        return f"{label}(/{file.relative_to(DOCS).with_suffix('.md')}{anchor})"
+    relative = os.path.relpath(file, DOCS / "results")
+    if label.startswith("!"):  # an image, copied into the site
+        return f"{label}({relative})"
+    if file.is_file() and file.suffix != ".md":  # a result file: a download
+        return f"{label}(path:{relative})"
+    return match.group(0)
+
+
+def include_study(app, docname, source):
+    """Show a study's own README.md as its results page, once the study has one.
+
+    The README is written for a code host, with links relative to its folder; they
+    are rewritten for the page: images and result files (downloads) by their path,
+    other studies and pages of these docs as references.
+    """
+    study = STUDY_PAGES.get(docname)
+    readme = STUDIES / study / "README.md" if study else None
+    if readme is None or not readme.exists():
+        return
+    text = readme.read_text(encoding="utf-8")
+    source[0] = LINK.sub(lambda match: _study_link(study, match), text)
+
+
+def studies_outdated(app, env, added, changed, removed):
+    """Read the study pages again in every build (their READMEs may have appeared)."""
+    return [name for name in STUDY_PAGES if name in env.found_docs]
+
 
 def setup(app):
-    """Resolve references to other import paths of a documented object."""
+    """Resolve references to other import paths of a documented object; show the
+    studies' READMEs as their results pages."""
     app.connect("missing-reference", resolve_alias(ALIASES))
+    app.connect("source-read", include_study)
+    app.connect("env-get-outdated", studies_outdated)
