@@ -23,7 +23,7 @@ parameters (--set KEY=VALUE, repeatable):
   conditions.1.radius=4     one condition's own R (also diffusion, c)
   radius=6 diffusion=3.65 c=0.7 steps=200 size=64 spacing=1 seed=3   the scene's
   disc=area diffusion_method=euler diffusion_steps=16 dtype=float32   how the map is
-                            computed (granular scenes; README, speed against accuracy)
+                            computed (granular scenes; docs/guide/accuracy.md)
   r=1.4 beta=4              coupled map (ccm-*): every condition's r, the filter's beta
   gamma=2.8 omega=3 alpha=0.2 rho0=0.5 dt=0.05   order-parameter model (ta-*)
 negative values work as written: --set epsilon=-3

@@ -9,14 +9,9 @@ Fourier-space filter with a preferred wave number,
     \\qquad M_r(\\xi) = r\\, \\xi\\, e^{-(\\xi - 1)^2 / 2},
     \\qquad f(k) = \\left(1 + \\frac{\\beta k^2}{2}\\right) e^{-k^2 / 2}.
 
-Source of the form: the issue that asked for the model (pdegran issue 12) gives these
-M_r and f "as we understand the published form"; the stored copies of Phys. Rev. Lett.
-80, 3495 (1998) and Phys. Rev. E 63, 046202 (2001) that the project could search hold
-only the abstract of the second (a discrete-time, continuous-space map "incorporating
-temporal period doubling and spatial patterning at a preferred length scale"), which
-agrees with the structure but does not fix M_r, f or their parameters. The form above is
-therefore the issue's, unverified against the papers' text; lengths are in units of the
-filter's width (the 1 in k^2 / 2).
+Lengths are in units of the filter's width (the 1 in k^2 / 2). Where the form comes
+from, and what the papers' stored copies confirm of it: the model notes
+(``docs/models/coupled_map.md``).
 
 Linear stability of the flat state (derived here, tested in the test suite): for r > 1
 the local map has the fixed point :math:`\\xi^* = 1 + \\sqrt{2 \\ln r}` with slope

@@ -14,13 +14,8 @@ driven out of strongly oscillating regions with mobility :math:`\\alpha`, mass d
 :math:`\\beta`). The layer's surface at even periods of the drive is
 :math:`+\\mathrm{Re}\\,\\psi` and at odd periods :math:`-\\mathrm{Re}\\,\\psi`.
 
-Source of the form: pdegran issue 12 gives it "as usually written". The stored copies
-that the project could search hold only the abstract and first page of Aranson and
-Tsimring, Physica A 249, 103 (1998), which describe "an order parameter equation for
-the parametrically excited waves coupled to the mass conservation law" showing standing
-rolls, squares, oscillons and worms; the equations and parameter values of the papers
-(also Tsimring and Aranson, Phys. Rev. Lett. 79, 213 (1997)) were not readable there.
-The form above is therefore the issue's, unverified against the papers' text.
+Where the form comes from, and what the papers' stored copies confirm of it: the model
+notes (``docs/models/order_parameter.md``).
 
 The state is a :class:`~pde.FieldCollection` of three real scalar fields
 (Re psi, Im psi, rho), so that the first field is Re psi, the mass is real and the
@@ -464,7 +459,8 @@ class OrderParameterPDE(PatternModel, PDEBase):
         The decaying modes of the linearisation (psi and rho) must stay bounded,
         :math:`|R(\\lambda\\, dt)| \\le 1` with the scheme's stability function R; modes
         that grow physically are left out. Saturated patterns add damping through
-        :math:`|\\psi|^2` and rho and were measured to allow about the same dt (README).
+        :math:`|\\psi|^2` and rho and were measured to allow about the same dt
+        (docs/models/order_parameter.md).
 
         Args:
             grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid

@@ -4,8 +4,8 @@ Parameters were found from the linear stability of the flat state
 (:func:`~pdegran.models.coupled_map.period_doubling_onset`: r_c = 1.556 at beta = 2,
 1.416 at beta = 4) and by running the model; the papers' values could not be read.
 Lengths are in units of the filter's width; the grids use dx = 0.5, about 12 points
-per wavelength. Squares did not appear with this form (README), so there is no
-``ccm-squares`` scene.
+per wavelength. Squares did not appear with this form (docs/models/coupled_map.md), so
+there is no ``ccm-squares`` scene.
 """
 
 from __future__ import annotations

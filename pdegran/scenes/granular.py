@@ -31,8 +31,8 @@ class OscillonStructure:
 @dataclass(frozen=True)
 class GranularScene(SceneBase):
     """A scene of :class:`~pdegran.GranularPDE`: conditions, R, D t_d and c, and how
-    the map is computed (disc, second stage, precision; README, "Speed against
-    accuracy")."""
+    the map is computed (disc, second stage, precision; the docs' guide,
+    "Speed against accuracy")."""
 
     radius: float = paper.RADIUS
     """float: radius R of the interaction region"""
@@ -141,7 +141,7 @@ register_scene(
         steps=200,
         size=96,
         quick_size=48,
-        disc="area",  # within 2 % of the continuum (README, speed against accuracy)
+        disc="area",  # within 2 % of the continuum (docs/guide/accuracy.md)
         dtype="float32",
         expected="stripes",
         trackers=("mobility",),
@@ -229,7 +229,7 @@ register_scene(
 )
 
 # Single oscillons, dipoles and tetramers were found by benchmarks/oscillon_search.py
-# (README, "Oscillons and localized structures"); each lives in a narrow window of
+# (docs/results/oscillon_search.md); each lives in a narrow window of
 # alpha just above the lowest alpha at which its seed survives. Survival over seeds 0
 # to 4 was checked by running them (tests/scenes/test_oscillon_scenes.py).
 register_scene(

@@ -8,8 +8,8 @@ threshold of the flat state (:meth:`~pdegran.OrderParameterPDE.threshold`) and b
 running the model; the papers' values could not be read. The mobility enters through
 kappa = alpha rho0 / beta: the amplitude equations with rho slaved to ``|psi|^2`` give
 stripes for kappa < 1, squares for 1 < kappa < 1.8 and a subcritical onset (hysteresis,
-oscillons) for kappa > 3 (README). Grids with dx = pi / 3 hold six points per
-wavelength 2 pi.
+oscillons) for kappa > 3 (docs/models/order_parameter.md). Grids with dx = pi / 3 hold
+six points per wavelength 2 pi.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The output directory of a sweep: settings, one file per point, tables, figure.
 
-Layout (the formats are part of the interface, see the README)::
+Layout (the formats are part of the interface, docs/guide/sweeps.md)::
 
     sweep.json                   settings (SweepSpec.to_dict()) and a format number
     points/up-e00-a0003.json     record of the up ramp's point (epsilon 0, alpha 3)
