@@ -16,6 +16,8 @@ excluded) until the kind stays, the wall time includes py-pde's numba compilatio
 Prints the table and writes ``comparison.png``.
 """
 
+# sphinx_gallery_thumbnail_path = "gallery/comparison.png"
+
 import time
 
 import matplotlib.pyplot as plt
