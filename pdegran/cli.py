@@ -7,7 +7,7 @@ import argparse
 import dataclasses
 import os
 import sys
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NoReturn
 
 from .scenes import get_scene
 from .scenes.listing import scene_details, scene_table
@@ -56,6 +56,21 @@ def _assignment(text: str) -> tuple[str, float | int | str]:
         return parse_assignment(text)
     except ValueError as err:
         raise argparse.ArgumentTypeError(str(err)) from None
+
+
+WRITE_FAILED = 74
+"""int: the exit status when a write fails during a run (BSD's EX_IOERR); 2 is kept
+for bad arguments and for an output directory found unwritable before the run"""
+
+
+def _write_failure(err: OSError) -> str:
+    """One line naming the file and the cause of a failed write."""
+    reason = err.strerror or str(err)
+    where = f"cannot write {err.filename}" if err.filename else "a write failed"
+    return (
+        f"{where}: {reason}; what was written before is complete, continue with "
+        "--resume once there is room"
+    )
 
 
 def _positive_int(text: str) -> int:
@@ -168,6 +183,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
     except (ValueError, RuntimeError) as err:
         parser.exit(2, f"pdegran: error: {err}\n")
+    except OSError as err:
+        parser.exit(WRITE_FAILED, f"pdegran: error: {_write_failure(err)}\n")
     except KeyboardInterrupt as err:
         parser.exit(130, f"pdegran: {err or 'interrupted'}; continue with --resume\n")
     kinds = ", ".join(f"t={p['t']:g}: {p['kind']}" for p in summary["phases"])
@@ -371,5 +388,26 @@ def _sweep(parser: argparse.ArgumentParser, args) -> int:
     return 0
 
 
+def console() -> NoReturn:
+    """The ``pdegran`` command: :func:`main`, then exit with its status.
+
+    After a failed write the process ends without Python's shutdown: HDF5 (1.14)
+    crashes while it closes its files at exit after a write that failed, which would
+    turn the status into a segmentation fault. Every file that matters was closed or
+    renamed before.
+    """
+    try:
+        status = main()
+    except SystemExit as stop:
+        if stop.code != WRITE_FAILED:
+            raise
+        status = WRITE_FAILED
+    if status == WRITE_FAILED:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(status)
+    sys.exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    console()

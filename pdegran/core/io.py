@@ -4,7 +4,13 @@ Every file pdegran writes for a run or a sweep goes through :func:`atomic_file`:
 content is written to a hidden file beside the target (named after the writing
 process, so two processes never share one) and renamed over the target when it is
 complete. A rename is atomic, so a reader, or a run resumed after a kill, sees the old
-file or the new one, never half of one.
+file or the new one, never half of one. A write that fails (a full disk, a file-size
+limit) raises an :class:`OSError` that names the target (:func:`write_error`) and
+leaves the target as it was.
+
+An output directory is written by one process at a time: :class:`DirectoryLock` holds
+an advisory lock (``flock``) on it, which the kernel releases when the process ends,
+however it ends, so a killed run never leaves a stuck lock.
 """
 
 from __future__ import annotations
@@ -13,15 +19,48 @@ import contextlib
 import csv
 import io
 import json
+import logging
 import math
 import os
+import re
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 
 import numpy as np
 
+try:
+    import fcntl
+except ImportError:  # not on Windows: no lock
+    fcntl = None
+
 if TYPE_CHECKING:
     from collections.abc import Iterator
+
+_logger = logging.getLogger(__name__)
+
+class DirectoryBusyError(ValueError):
+    """Another live process is writing into the output directory."""
+
+
+def write_error(err: BaseException, path: str | Path) -> OSError:
+    """An :class:`OSError` that names `path` and the cause of a failed write.
+
+    Python's own errors of a failed ``write`` carry no file name, and HDF5's reach
+    h5py as a :class:`RuntimeError` whose message holds ``errno = N``.
+
+    Args:
+        err: The error of the failed write
+        path: The file that was being written
+
+    Returns:
+        :class:`OSError`: with ``errno``, ``strerror`` and ``filename`` set
+    """
+    number = getattr(err, "errno", None)
+    if number is None:
+        found = re.search(r"errno = (\d+)", str(err))
+        number = int(found.group(1)) if found else None
+    reason = os.strerror(number) if number else str(err)
+    return OSError(number or 0, reason, str(path))
 
 
 @contextlib.contextmanager
@@ -40,6 +79,8 @@ def atomic_file(path: str | Path) -> Iterator[IO[bytes]]:
         with partial.open("wb") as file:
             yield file
         os.replace(partial, path)
+    except OSError as err:
+        raise write_error(err, path) from err
     finally:
         partial.unlink(missing_ok=True)
 
@@ -88,11 +129,67 @@ def csv_table(header: list[str], rows: list[list[Any]]) -> bytes:
     return text.getvalue().encode()
 
 
+class DirectoryLock:
+    """An exclusive lock on an output directory while this process writes there.
+
+    The lock is an advisory ``flock`` on the directory itself, so it writes nothing.
+    The kernel releases it when the holding process ends, even by SIGKILL, so the lock
+    of a dead process is taken over by the next run. ``flock`` does not lock across
+    the machines of a network file system that lacks it.
+    """
+
+    def __init__(self, folder: str | Path):
+        """
+        Args:
+            folder (str or :class:`~pathlib.Path`): The output directory (it must
+                exist)
+        """
+        self.path = Path(folder)
+        self._fd: int | None = None
+
+    def acquire(self) -> None:
+        """Take the lock, or refuse at once if another process holds it.
+
+        Raises:
+            DirectoryBusyError: if another live process holds the lock
+        """
+        fd = os.open(self.path, os.O_RDONLY)
+        if fcntl is None:
+            _logger.warning("No file locks on this system: %s is not locked", self.path)
+        else:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                os.close(fd)
+                msg = (
+                    f"{self.path} is being written by another process; wait for it "
+                    "to finish or stop it first"
+                )
+                raise DirectoryBusyError(msg) from None
+        self._fd = fd
+
+    def release(self) -> None:
+        """Give the lock up (closing the descriptor releases the ``flock``)."""
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
+
+    def __enter__(self) -> DirectoryLock:
+        self.acquire()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.release()
+
+
 __all__ = [
+    "DirectoryBusyError",
+    "DirectoryLock",
     "atomic_file",
     "csv_table",
     "json_native",
     "write_atomic",
+    "write_error",
     "write_json",
     "write_npz",
 ]

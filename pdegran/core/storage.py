@@ -24,6 +24,8 @@ from pde import FileStorage
 from pde.storage.base import StorageBase
 from pde.tools.misc import hdf_write_attributes
 
+from .io import write_error
+
 if TYPE_CHECKING:
     from collections.abc import Iterator
 
@@ -204,17 +206,23 @@ class DurableFileStorage(FileStorage):
             msg = f"Writing not initialized. Call `{type(self).__name__}.start_writing`"
             raise RuntimeError(msg)
         frame = (self._encode(data), float(time))
-        if self._behind is None:  # no hard links: write a copy of the file
-            with self._replacing() as hdf:
-                self._write_frames(hdf, [frame], self._length)
-        else:
-            start = self._length - len(self._behind)
-            with h5py.File(self._beside("spare"), "a") as hdf:
-                self._write_frames(hdf, [*self._behind, frame], start)
-                hdf_write_attributes(hdf, self.info)
-            self._swap()
-            if self._behind is not None:
-                self._behind = [frame]
+        try:
+            if self._behind is None:  # no hard links: write a copy of the file
+                with self._replacing() as hdf:
+                    self._write_frames(hdf, [frame], self._length)
+            else:
+                start = self._length - len(self._behind)
+                with h5py.File(self._beside("spare"), "a") as hdf:
+                    self._write_frames(hdf, [*self._behind, frame], start)
+                    hdf_write_attributes(hdf, self.info)
+                self._swap()
+                if self._behind is not None:
+                    self._behind = [frame]
+        except (OSError, RuntimeError) as err:  # HDF5's write errors: RuntimeError
+            # the file still holds every earlier frame; the spare may be half written
+            with contextlib.suppress(OSError):
+                self._remove_beside()
+            raise write_error(err, self.filename) from err
         self._length += 1
 
     def _swap(self) -> None:

@@ -15,7 +15,7 @@ import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..core.io import write_json
+from ..core.io import DirectoryLock, write_json
 from ..trackers.checkpoint import STATE
 
 if TYPE_CHECKING:
@@ -46,6 +46,7 @@ class RunDirectory:
         self.path = Path(path)
         self.settings = json.loads(json.dumps(settings))
         self.files = [*files, SUMMARY]
+        self._created: list[Path] = []  # folders that :meth:`locked` made
 
     @property
     def checkpoint(self) -> Path:
@@ -82,9 +83,6 @@ class RunDirectory:
             ValueError: if the directory holds a run that may not be touched, or one
             with other settings than a resumed run
         """
-        if self.path.exists() and not self.path.is_dir():
-            msg = f"The output {self.path} is not a directory"
-            raise ValueError(msg)
         present = self._present()
         if not present or overwrite:
             return "new"
@@ -110,26 +108,59 @@ class RunDirectory:
         return "resume" if saved else "new"
 
     @contextlib.contextmanager
-    def creating(self) -> Iterator[None]:
-        """Create the directory and check it can be written; undone if the block fails.
+    def locked(self) -> Iterator[None]:
+        """Create the directory if needed and hold its lock while the block runs.
+
+        A second process that asks for the lock of a directory while this one holds
+        it is refused at once (also when it resumes or overwrites); the lock of a
+        process that died is free (:class:`~pdegran.core.io.DirectoryLock`).
 
         Raises:
-            ValueError: if the directory cannot be created or written
+            ValueError: if the output is not a directory or cannot be created
+            DirectoryBusyError: if another live process writes into the directory
         """
-        created = [p for p in (self.path, *self.path.parents) if not p.exists()]
+        if self.path.exists() and not self.path.is_dir():
+            msg = f"The output {self.path} is not a directory"
+            raise ValueError(msg)
+        self._created = [p for p in (self.path, *self.path.parents) if not p.exists()]
         try:
-            (self.path / CHECKPOINTS).mkdir(parents=True, exist_ok=True)
+            self.path.mkdir(parents=True, exist_ok=True)
+            lock = DirectoryLock(self.path)
+            lock.acquire()
+        except OSError as err:
+            _remove_folders(self._created)
+            reason = err.strerror or str(err)
+            msg = f"Cannot create or write the output directory {self.path}: {reason}"
+            raise ValueError(msg) from None
+        try:
+            yield
+        finally:
+            lock.release()
+
+    @contextlib.contextmanager
+    def creating(self) -> Iterator[None]:
+        """Check the directory can be written; undo what it made if the block fails.
+
+        Call it inside :meth:`locked`; folders that :meth:`locked` created are removed
+        again if the block fails, so bad input leaves nothing.
+
+        Raises:
+            ValueError: if the directory cannot be written
+        """
+        made = [self.path / CHECKPOINTS, *self._created]
+        try:
+            (self.path / CHECKPOINTS).mkdir(exist_ok=True)
             with tempfile.TemporaryFile(dir=self.path / CHECKPOINTS):
                 pass
         except OSError as err:
-            _remove_folders(created)
+            _remove_folders(made)
             reason = err.strerror or str(err)
             msg = f"Cannot create or write the output directory {self.path}: {reason}"
             raise ValueError(msg) from None
         try:
             yield
         except BaseException:
-            _remove_folders([self.path / CHECKPOINTS, *created])
+            _remove_folders(made)
             raise
 
     def start(self) -> None:

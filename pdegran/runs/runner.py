@@ -79,6 +79,11 @@ def run_scene(
         ValueError: for bad input, an output directory that holds a run (without
             `resume` or `overwrite`) or cannot be written, or a resumed run with other
             settings
+        DirectoryBusyError: if another live process writes into `out_dir` (a
+            :class:`ValueError`)
+        OSError: if a write fails during the run (a full disk, a file-size limit),
+            naming the file; what was complete before stays complete, and `resume`
+            continues once there is room
         KeyboardInterrupt: if the run was interrupted (continue it with `resume`)
     """
     if resume and overwrite:
@@ -91,6 +96,27 @@ def run_scene(
         settings=_settings(scene, make_movie=make_movie),
         files=_files(scene, make_movie=make_movie),
     )
+    with run_dir.locked():  # one writer at a time
+        return _run(
+            scene,
+            run_dir,
+            make_movie=make_movie,
+            progress=progress,
+            resume=resume,
+            overwrite=overwrite,
+        )
+
+
+def _run(
+    scene: SceneBase,
+    run_dir: RunDirectory,
+    *,
+    make_movie: bool,
+    progress: bool,
+    resume: bool,
+    overwrite: bool,
+) -> dict[str, Any]:
+    """:func:`run_scene` in its locked directory."""
     status = run_dir.status(resume=resume, overwrite=overwrite)
     if status == "complete":
         run_dir.clean_up()
