@@ -213,7 +213,7 @@ def test_run_of_the_coupled_map(tmp_path):
         (["run", "squares", "--set", "dtype=garbage"], "float64 or float32"),
         (["run", "squares", "--set", "diffusion_method=fft"], "must be one of"),
         (["run", "squares", "--set", "diffusion_method=euler"], "at least 15"),
-        (["run", "squares", "--set", "diffusion_steps=0"], "must be >= 1"),
+        (["run", "squares", "--set", "diffusion_steps=0"], "must be an integer >= 1"),
         (["run", "ta-stripes", "--set", "dt=1"], "above the stability limit"),
         (["run", "ta-stripes", "--set", "conditions.0.r=1"], "Unknown parameter"),
         (["frobnicate"], "invalid choice"),

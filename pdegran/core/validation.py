@@ -171,10 +171,7 @@ def positive_number(value: Any, name: str) -> float:
 
 def positive_count(value: Any, name: str) -> int:
     """Check an option that must be a whole number >= 1."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        msg = f"{name} must be a whole number >= 1, not {value!r}"
-        raise ValueError(msg)
-    return int(value)
+    return check_integer(value, name, minimum=1)
 
 
 def fraction(value: Any, name: str) -> float:

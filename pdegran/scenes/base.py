@@ -21,10 +21,9 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar
 
-import numpy as np
 import pde
 
-from ..core.validation import check_finite_number
+from ..core.validation import check_finite_number, check_integer
 from ..trackers import MassTracker
 from .initial import NoisyFlat
 from .overrides import condition_key, unknown_parameter
@@ -202,16 +201,7 @@ class SceneBase(ABC):
         """Check a scene field's new value (the model checks its own parameters)."""
         if key not in self.integer_fields:
             return check_finite_number(value, key, **self.field_bounds.get(key, {}))
-        if isinstance(value, float) and value.is_integer():
-            value = int(value)
-        if not isinstance(value, (int, np.integer)) or isinstance(value, bool):
-            msg = f"{key} must be an integer, not {value!r}"
-            raise ValueError(msg)
-        lowest = 0 if key == "seed" else 1
-        if value < lowest:
-            msg = f"{key} must be >= {lowest}, not {value}"
-            raise ValueError(msg)
-        return int(value)
+        return check_integer(value, key, minimum=0 if key == "seed" else 1)
 
     def summary(self) -> str:
         """What the scene shows, in a few words: :attr:`shows`, or where that is

@@ -95,7 +95,7 @@ def test_overrides_choose_how_the_map_is_computed():
         ({"dtype": "float16"}, "float64 or float32"),
         ({"conditions.5.alpha": 1}, "conditions 0..1"),
         ({"alpha": -1}, "alpha must be > 0"),
-        ({"steps": 0}, "steps must be >= 1"),
+        ({"steps": 0}, "steps must be an integer >= 1"),
         ({"size": 2.5}, "size must be an integer"),
         ({"spacing": 0}, "spacing must be > 0"),
     ],

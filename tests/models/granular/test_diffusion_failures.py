@@ -68,7 +68,10 @@ def test_admissible_substeps_are_accepted(method, steps, options):
     [
         ({"method": "euler", "options": {"maxerror": 1}}, "takes no option 'maxerror'"),
         ({"method": "spectral", "options": {"backend": "numpy"}}, "no option"),
-        ({"method": "implicit", "options": {"maxiter": 0}}, "maxiter must be a whole"),
+        (
+            {"method": "implicit", "options": {"maxiter": 0}},
+            "maxiter must be an integer >= 1",
+        ),
         ({"method": "implicit", "options": {"maxerror": -1}}, "maxerror must be > 0"),
         (
             {"method": "crank-nicolson", "options": {"explicit_fraction": 1}},
@@ -79,9 +82,9 @@ def test_admissible_substeps_are_accepted(method, steps, options):
         ({"method": "scipy", "options": {"method": "LSODA"}}, "dense Jacobian"),
         ({"method": "scipy", "options": {"method": "Euler"}}, "method must be one of"),
         ({"method": "heat"}, "diffusion_method must be one of"),
-        ({"method": "euler", "steps": 0}, "diffusion_steps must be a whole number"),
-        ({"method": "euler", "steps": 2.5}, "diffusion_steps must be a whole number"),
-        ({"method": "euler", "steps": True}, "diffusion_steps must be a whole number"),
+        ({"method": "euler", "steps": 0}, "diffusion_steps must be an integer >= 1"),
+        ({"method": "euler", "steps": 2.5}, "diffusion_steps must be an integer >= 1"),
+        ({"method": "euler", "steps": True}, "diffusion_steps must be an integer >= 1"),
     ],
 )
 def test_bad_options_are_refused(rng, kwargs, match):
@@ -183,5 +186,5 @@ def test_model_refuses_options_no_method_takes():
         pdegran.GranularPDE(alpha=3, epsilon=-3, diffusion_options={"maxerror": 1e-8})
     with pytest.raises(ValueError, match="diffusion_method must be one of"):
         pdegran.Condition(alpha=3, epsilon=-3, diffusion_method="fft")
-    with pytest.raises(ValueError, match="diffusion_steps must be a whole number"):
+    with pytest.raises(ValueError, match="diffusion_steps must be an integer >= 1"):
         pdegran.GranularPDE(alpha=3, epsilon=-3, diffusion_steps=-2)
