@@ -1,8 +1,9 @@
 """Analysis of two-dimensional patterns: spectra, pattern class, oscillons, period.
 
 One module per job: :mod:`~pdegran.analysis.spectra`,
-:mod:`~pdegran.analysis.classification`, :mod:`~pdegran.analysis.oscillons` and
-:mod:`~pdegran.analysis.period`; their public names are re-exported here. The analysis
+:mod:`~pdegran.analysis.classification`, :mod:`~pdegran.analysis.oscillons`,
+:mod:`~pdegran.analysis.fronts` (kinks) and :mod:`~pdegran.analysis.period`; their
+public names are re-exported here. The analysis
 knows fields and arrays only, not the models, the solver or the kernels.
 
 The functions work on any scalar field on a two-dimensional periodic
@@ -44,6 +45,7 @@ from .classification import (
     PatternKind,
     classify,
 )
+from .fronts import DEMODULATION_WINDOW, Fronts, find_fronts, signed_envelope
 from .oscillons import (
     LENGTH_TOLERANCE,
     OSCILLON_BOND_RANGE,
@@ -71,6 +73,7 @@ __all__ = [
     "ANGLE_TOLERANCE",
     "COHERENCE_WINDOW",
     "COVERAGE_LEVEL",
+    "DEMODULATION_WINDOW",
     "ENVELOPE_WINDOW",
     "FLAT_AMPLITUDE",
     "LENGTH_TOLERANCE",
@@ -86,6 +89,7 @@ __all__ = [
     "STATIC_ATOL",
     "STRIPE_COHERENCE",
     "Arrangement",
+    "Fronts",
     "Oscillons",
     "PatternClass",
     "PatternKind",
@@ -93,10 +97,12 @@ __all__ = [
     "census",
     "classify",
     "dominant_wavelength",
+    "find_fronts",
     "find_oscillons",
     "is_flat",
     "pattern_field",
     "period",
+    "signed_envelope",
     "structure_centre",
     "structure_factor",
 ]

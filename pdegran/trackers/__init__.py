@@ -9,6 +9,7 @@ PatternTracker            ``pattern``             ``classify``'s kind over time
 PeriodicStateTracker      ``periodic_state``      stops once periodic, with the period
 MobilityTracker           ``mobility``            fraction of sites in Case 2
 LocalizedStructureTracker ``localized_structure`` oscillons of a localized structure
+KinkTracker               ``kink``                positions and widths of kinks
 CheckpointTracker         ``checkpoint``          what a killed run needs to resume
 ========================= ======================= ====================================
 
@@ -26,6 +27,7 @@ from __future__ import annotations
 from .base import TrackedSeries, read_tracker_data
 from .checkpoint import Checkpoint, CheckpointTracker, read_checkpoint
 from .interrupts import BurstInterrupts
+from .kink import KinkTracker
 from .localized import LocalizedStructureTracker
 from .mass import MassTracker
 from .mobility import MobilityTracker
@@ -37,6 +39,7 @@ __all__ = [
     "BurstInterrupts",
     "Checkpoint",
     "CheckpointTracker",
+    "KinkTracker",
     "LocalizedStructureTracker",
     "MassTracker",
     "MobilityTracker",
