@@ -46,8 +46,8 @@ class Fronts:
     widths: np.ndarray
     """:class:`~numpy.ndarray`: the width w of each front (its tanh profile's)"""
     amplitude: float
-    """float: the largest signed envelope |m| away from the fronts, half the pattern's
-    peak-to-peak alternation"""
+    """float: the largest signed envelope ``|m|`` away from the fronts, half the
+    pattern's peak-to-peak alternation"""
     wavevector: tuple[float, float]
     """tuple: the dominant wave vector used for the demodulation"""
 
