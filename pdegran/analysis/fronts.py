@@ -42,7 +42,7 @@ class Fronts:
 
     positions: np.ndarray
     """:class:`~numpy.ndarray`: where each front crosses the axis, in the grid's
-    coordinates, in increasing order"""
+    coordinates within the box, in increasing order"""
     widths: np.ndarray
     """:class:`~numpy.ndarray`: the width w of each front (its tanh profile's)"""
     amplitude: float
@@ -136,7 +136,9 @@ def find_fronts(first, second, *, axis: int = 0) -> Fronts:
     following = np.roll(profile, -1)
     crossing = np.flatnonzero(np.sign(profile) * np.sign(following) < 0)
     fraction = profile[crossing] / (profile[crossing] - following[crossing])
-    positions = (step * (crossing + fraction)) % (step * len(profile)) + origin[axis]
+    low = origin[axis] - step / 2  # the box's edge
+    offset = origin[axis] - low + step * (crossing + fraction)
+    positions = low + offset % (step * len(profile))
     slopes = np.abs(following[crossing] - profile[crossing]) / step
     order = np.argsort(positions)
     return Fronts(

@@ -11,7 +11,7 @@ from .. import paper
 from ..core.validation import check_dtype
 from ..models.granular import Condition, GranularPDE, check_disc_kind, method_class
 from .base import SceneBase
-from .initial import Excitations, FinalStateOf, PatchOf
+from .initial import Excitations, FinalStateOf, KinkOf, PatchOf, PlaneWave
 from .registry import register_scene
 
 
@@ -341,3 +341,41 @@ register_scene(
         initial=Excitations.single(20.0, 3.5),
     )
 )
+
+
+STRAIGHT_STRIPES = GranularScene(
+    name="straight-stripes",
+    figure="",
+    shows="straight stripes grown from a plane wave",
+    description=(
+        "stripes at alpha 8, eps +1 grown for 200 collisions from a cosine of five "
+        "wavelengths across 64 (the stripes' own 12.8): straight, so that two domains "
+        "of them meet at straight kinks (the source of the kink scene)"
+    ),
+    conditions=(Condition(alpha=8, epsilon=1),),
+    steps=200,
+    size=64,
+    initial=PlaneWave(amplitude=0.5, wavelengths=5, axis=1),
+    expected="stripes",
+)
+register_scene(
+    GranularScene(
+        name="kink",
+        figure="Sec. I",
+        shows="stripe domains of opposite phase meeting at kinks",
+        description=(
+            "two domains of straight f/2 stripes (alpha 8, eps +1) in opposite phase, "
+            "with the stripes running across two straight fronts (in the middle and "
+            "at the edge of the periodic box), followed by the kink tracker; the "
+            "fronts stay where they start for 100 collisions and are gone by 300 "
+            "(at eps +3 they drift and annihilate within 100); 64^2, five wavelengths"
+        ),
+        conditions=(Condition(alpha=8, epsilon=1),),
+        steps=100,
+        size=64,
+        initial=KinkOf(STRAIGHT_STRIPES, axis=0),
+        expected="stripes",
+        trackers=("kink",),
+    )
+)
+

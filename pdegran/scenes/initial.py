@@ -93,6 +93,72 @@ class FinalStateOf:
 
 
 @dataclass(frozen=True)
+class PlaneWave:
+    """Straight stripes on the paper's noisy layer: a cosine along one axis.
+
+    Seeding a stripe-forming condition with it gives straight stripes at a chosen
+    wavelength, where noise gives a labyrinth.
+    """
+
+    amplitude: float
+    """float: amplitude of the cosine"""
+    wavelengths: int
+    """int: how many wavelengths fit across the box along `axis`"""
+    axis: int = 0
+    """int: the axis along which the density varies (stripes run along the other)"""
+    mean: float = paper.MEAN_DENSITY
+    """float: mean density sigma_0"""
+    noise: float = paper.NOISE
+    """float: half-width of the uniform deviations"""
+
+    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
+        """The density on `grid` for this seed."""
+        if self.axis not in (0, 1):
+            msg = f"axis must be 0 or 1, not {self.axis!r}"
+            raise ValueError(msg)
+        layer = initial_state(grid, mean=self.mean, noise=self.noise, seed=seed)
+        low, high = grid.axes_bounds[self.axis]
+        x = grid.cell_coords[..., self.axis] - low
+        wave = self.amplitude * np.cos(2 * np.pi * self.wavelengths * x / (high - low))
+        return pde.ScalarField(grid, layer.data + wave, label="density")
+
+
+@dataclass(frozen=True)
+class KinkOf:
+    """Two domains of another scene's pattern in opposite phase: two straight kinks.
+
+    The source runs on the same grid with the same seed for `steps` collisions, and
+    one more. The half of the box below the middle of `axis` takes the state after
+    `steps`, the other half the state one collision later, which an f/2 pattern
+    shows in the opposite phase: the domains meet at two fronts of constant
+    coordinate along `axis`, in the middle and at the box's edge (periodic). Where the
+    source's stripes run across the fronts, the domains' stripes are shifted by half a
+    wavelength against each other. Both halves have the mean of the pattern, so mass
+    is what the source's was.
+    """
+
+    source: str | SceneBase
+    """str or :class:`SceneBase`: the scene whose pattern forms the domains"""
+    steps: int | None = None
+    """int: steps of the source run; the source scene's own by default"""
+    axis: int = 0
+    """int: the axis the fronts cross"""
+
+    def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
+        """The density on `grid` for this seed."""
+        source = get_scene(self.source) if isinstance(self.source, str) else self.source
+        steps = source.steps if self.steps is None else self.steps
+        state = source.solve(source.prepare(source.initial.make(grid, seed)), steps)
+        later = source.make_equation().solve(
+            state.copy(), (steps, steps + 1), tracker=None, **source.solve_arguments()
+        )
+        low, high = grid.axes_bounds[self.axis]
+        lower = grid.cell_coords[..., self.axis] < (low + high) / 2
+        data = np.where(lower, state.data, later.data)
+        return pde.ScalarField(grid, data, label="density", dtype=state.dtype)
+
+
+@dataclass(frozen=True)
 class PatchOf:
     """A patch cut from the pattern of another scene, on a flat background.
 
@@ -296,8 +362,10 @@ __all__ = [
     "Excitations",
     "FinalStateOf",
     "GaussianBump",
+    "KinkOf",
     "NoisyAmplitude",
     "NoisyFlat",
     "PatchOf",
+    "PlaneWave",
     "RingedBump",
 ]
