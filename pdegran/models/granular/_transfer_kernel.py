@@ -1,14 +1,21 @@
 """Numba kernels of the first stage (grain transfer); arrays and scalars only.
 
-Layout: the density lives in the interior of a periodically padded array whose halo is
-`pad` cells wide, so that every disc offset is a plain shifted slice. The kernel runs
-rows in parallel and makes two passes over the disc: the first sums each site's lower
-neighbours and their demand, decides Case 1 or 2 and stores the site's outflow per
-unit of G; the second gathers what each site receives from its higher neighbours.
+Layout: arrays are indexed [i, j] in py-pde's axis order (axis 0 is x, axis 1 is y),
+of shape (n0, n1); axis 1 is contiguous in memory, so a "line" i is the n1 sites with
+first index i. The density lives in the interior of a periodically padded array whose
+halo is `pad` cells wide, so that every disc offset (di, dj) is a plain shifted slice.
+The kernel runs lines in parallel and makes two passes over the disc: the first sums
+each site's lower neighbours and their demand, decides Case 1 or 2 and stores the
+site's outflow per unit of G; the second gathers what each site receives from its
+higher neighbours.
 
-Within a row, four disc offsets are taken per sweep over the contiguous columns (the
+Within a line, four disc offsets are taken per sweep over its contiguous sites (the
 discs' sizes are multiples of 4), so each site's running sums are loaded and stored
-once per four offsets, and the columns are vectorised by LLVM. The code has no
+once per four offsets, and the sweep is vectorised by LLVM (256-bit vectors on
+AVX-512 cores, whose LLVM tuning prefers them). Each pair of sites is compared, and
+its G evaluated, once per pass from either side: visiting each pair once and adding
+to both sites (half the disc) measured slower, since the partner's sums then cost a
+load and a store per pair, which the gather keeps in registers. The code has no
 branches: a neighbour that does not count adds ``-0.0``, which leaves every sum
 unchanged (``x + -0.0 == x`` for every x, also -0.0), so the select compiles to a
 masked add. Each site's sums run over the offsets in the disc's order whatever the
@@ -46,16 +53,21 @@ FASTMATH = {"contract"}
 
 @nb.njit(cache=True)
 def fill_halo(padded, pad):
-    """Copy the periodic images of the interior into the halo of `padded`."""
-    ny = padded.shape[0] - 2 * pad
-    nx = padded.shape[1] - 2 * pad
-    for i in range(pad, pad + ny):
+    """Copy the periodic images of the interior into the halo of `padded`.
+
+    Loops, not slice assignments: those compile numba's broadcasting error messages,
+    seconds on a cold cache.
+    """
+    n0 = padded.shape[0] - 2 * pad
+    n1 = padded.shape[1] - 2 * pad
+    for i in range(pad, pad + n0):
         for j in range(pad):
-            padded[i, j] = padded[i, nx + j]
-            padded[i, pad + nx + j] = padded[i, pad + j]
+            padded[i, j] = padded[i, n1 + j]
+            padded[i, pad + n1 + j] = padded[i, pad + j]
     for i in range(pad):
-        padded[i, :] = padded[ny + i, :]
-        padded[pad + ny + i, :] = padded[pad + i, :]
+        for j in range(n1 + 2 * pad):
+            padded[i, j] = padded[n0 + i, j]
+            padded[pad + n0 + i, j] = padded[pad + i, j]
 
 
 # the functions a variant is specialised on (module globals, replaced per variant)
@@ -97,13 +109,13 @@ _site_scale = _table_scale
 
 @nb.njit(fastmath=FASTMATH, error_model="numpy")
 def _sum_lower(padded, pad, i, di, dj, weights, c, lower, demand):
-    """Sum, for each site of row `i`, its lower neighbours and the G of each."""
-    nx = lower.shape[0]
+    """Sum, for each site of line `i`, its lower neighbours and the G of each."""
+    n1 = lower.shape[0]
     zero = padded.dtype.type(0)
     one = padded.dtype.type(1)
     nothing = -zero  # adding it leaves any value unchanged
-    centre = padded[pad + i, pad : pad + nx]
-    for j in range(nx):
+    centre = padded[pad + i, pad : pad + n1]
+    for j in range(n1):
         lower[j] = zero
         demand[j] = zero
     for q in range(0, di.size, 4):
@@ -112,7 +124,7 @@ def _sum_lower(padded, pad, i, di, dj, weights, c, lower, demand):
         row2 = padded[pad + i + di[q + 2], pad + dj[q + 2] :]
         row3 = padded[pad + i + di[q + 3], pad + dj[q + 3] :]
         a0, a1, a2, a3 = weights[q], weights[q + 1], weights[q + 2], weights[q + 3]
-        for j in range(nx):
+        for j in range(n1):
             diff0 = centre[j] - row0[j]
             diff1 = centre[j] - row1[j]
             diff2 = centre[j] - row2[j]
@@ -133,16 +145,16 @@ def _sum_lower(padded, pad, i, di, dj, weights, c, lower, demand):
 
 @nb.njit(fastmath=FASTMATH, error_model="numpy")
 def _settle(padded, weight, pad, i, lower, demand, scale_args, result):
-    """Case 1 or 2 for each site of row `i`: what stays, and its outflow per unit of G.
+    """Case 1 or 2 for each site of line `i`: what stays, and its outflow per unit of G.
 
     Returns the number of sites in Case 2.
     """
-    nx = result.shape[0]
+    n1 = result.shape[0]
     zero = padded.dtype.type(0)
-    centre = padded[pad + i, pad : pad + nx]
-    per_unit = weight[pad + i, pad : pad + nx]
+    centre = padded[pad + i, pad : pad + n1]
+    per_unit = weight[pad + i, pad : pad + n1]
     emptied = 0
-    for j in range(nx):
+    for j in range(n1):
         sigma = centre[j]
         scale = _site_scale(lower[j], scale_args)
         total = scale * demand[j]
@@ -156,11 +168,11 @@ def _settle(padded, weight, pad, i, lower, demand, scale_args, result):
 
 @nb.njit(fastmath=FASTMATH, error_model="numpy")
 def _gather_higher(padded, weight, pad, i, di, dj, weights, c, gain):
-    """Add to each site of row `i` what its higher neighbours send it."""
-    nx = gain.shape[0]
+    """Add to each site of line `i` what its higher neighbours send it."""
+    n1 = gain.shape[0]
     zero = padded.dtype.type(0)
     nothing = -zero
-    centre = padded[pad + i, pad : pad + nx]
+    centre = padded[pad + i, pad : pad + n1]
     for q in range(0, di.size, 4):
         row0 = padded[pad + i + di[q], pad + dj[q] :]
         row1 = padded[pad + i + di[q + 1], pad + dj[q + 1] :]
@@ -171,7 +183,7 @@ def _gather_higher(padded, weight, pad, i, di, dj, weights, c, gain):
         w2 = weight[pad + i + di[q + 2], pad + dj[q + 2] :]
         w3 = weight[pad + i + di[q + 3], pad + dj[q + 3] :]
         a0, a1, a2, a3 = weights[q], weights[q + 1], weights[q + 2], weights[q + 3]
-        for j in range(nx):
+        for j in range(n1):
             diff0 = row0[j] - centre[j]
             diff1 = row1[j] - centre[j]
             diff2 = row2[j] - centre[j]
@@ -192,14 +204,14 @@ def transfer_paper(density, out, work, disc, c, scale_args):
     the same code for other functions and the area disc.
 
     Args:
-        density, out: The density before and after, of shape (ny, nx)
+        density, out: The density before and after, of shape (n0, n1) (axis 0 is x)
         work: Work arrays (padded, weight, lower, demand, result): the padded density
-            and each site's outflow per unit of G, of shape (ny + 2 pad, nx + 2 pad)
+            and each site's outflow per unit of G, of shape (n0 + 2 pad, n1 + 2 pad)
             with pad the disc's reach; each site's S(N<) / dx^2, its sum of weighted
-            G and its new density, of shape (ny, nx) (contiguous, unlike `out` may
-            be, so that the loops over columns vectorise)
-        disc: The disc's offsets (di, dj), their number a multiple of 4, and their
-            weights
+            G and its new density, of shape (n0, n1) (contiguous, unlike `out` may
+            be, so that the sweeps along axis 1 vectorise)
+        disc: The disc's offsets (di along axis 0, dj along axis 1), their number a
+            multiple of 4, and their weights
         c: Parameter of G
         scale_args: What gives a site's alpha / S(N) M(S(N<) / S(N)): (table,) with
             the values for k = 0..K lower neighbours on the lattice (table[0] = 0);
@@ -210,15 +222,18 @@ def transfer_paper(density, out, work, disc, c, scale_args):
     """
     padded, weight, lower, demand, result = work
     di, dj, weights = disc
-    ny, nx = density.shape
-    pad = (padded.shape[0] - ny) // 2
-    padded[pad : pad + ny, pad : pad + nx] = density
+    n0, n1 = density.shape
+    pad = (padded.shape[0] - n0) // 2
+    for i in nb.prange(n0):
+        for j in range(n1):
+            padded[pad + i, pad + j] = density[i, j]
     fill_halo(padded, pad)
 
     # pass 1: each site's total demand decides how much leaves it; `weight` is its
     # outflow per unit of G, so that the neighbour r' receives weight * G
     case2 = 0
-    for i in nb.prange(ny):
+    for k in nb.prange(n0):
+        i = nb.int64(k)  # prange's index is unsigned: one signature of each helper
         _sum_lower(padded, pad, i, di, dj, weights, c, lower[i], demand[i])
         case2 += _settle(
             padded, weight, pad, i, lower[i], demand[i], scale_args, result[i]
@@ -226,9 +241,10 @@ def transfer_paper(density, out, work, disc, c, scale_args):
     fill_halo(weight, pad)
 
     # pass 2: gather what each higher neighbour sends (the disc is symmetric)
-    for i in nb.prange(ny):
+    for k in nb.prange(n0):
+        i = nb.int64(k)
         _gather_higher(padded, weight, pad, i, di, dj, weights, c, result[i])
-        for j in range(nx):
+        for j in range(n1):
             out[i, j] = result[i, j]
     return case2
 

@@ -51,7 +51,7 @@ class TransferStage:
     ):
         """
         Args:
-            shape (tuple): Number of grid points (ny, nx)
+            shape (tuple): Number of grid points (n0, n1) along py-pde's axes (x, y)
             dx (float): Grid spacing (the same on both axes)
             condition (:class:`~pdegran.Condition`): Resolved condition (radius, c
                 and disc set)
