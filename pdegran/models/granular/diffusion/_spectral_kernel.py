@@ -1,15 +1,29 @@
 """Numba kernel of the second stage: exact spectral diffusion; arrays only.
 
-rocket-fft makes :mod:`scipy.fft` available in numba's nopython mode (py-pde uses it
-for its spectral operators); it wraps the same pocketfft as SciPy, so the result is
-the one SciPy gives, with no Python overhead per transform.
+rocket-fft makes DUCC0's transforms (those of :mod:`scipy.fft`) available in numba's
+nopython mode (py-pde uses it for its spectral operators). The kernel calls its
+low-level ``r2c`` and ``c2r`` with SciPy's default scaling (none forward, 1 / n back),
+which gives the values of ``scipy.fft.rfft2`` and ``irfft2`` with no Python overhead
+per transform; unlike those overloads they take seconds, not tens of seconds, to
+compile on a cold cache. Loops replace array expressions for the same reason.
 """
 
 from __future__ import annotations
 
 import numba as nb
-import rocket_fft  # noqa: F401 (registers scipy.fft with numba)
-import scipy.fft
+import numpy as np
+import rocket_fft
+from numba.extending import overload
+
+
+def _empty_spectrum(shape, density):
+    """An empty complex array of `shape` with the precision of `density`."""
+
+
+@overload(_empty_spectrum)
+def _empty_spectrum_impl(shape, density):
+    complex_type = np.complex64 if density.dtype == nb.float32 else np.complex128
+    return lambda shape, density: np.empty(shape, complex_type)
 
 
 @nb.njit(cache=True)
@@ -17,9 +31,16 @@ def diffuse_spectral(density, factor):
     """Multiply the real FFT of `density` by `factor` and transform back, in place.
 
     Args:
-        density: Periodic 2-D density (float64 or float32), overwritten
-        factor: exp(-D t_d k^2) on the real-FFT grid, of the density's type
+        density: Periodic 2-D density (float64 or float32), of shape (n0, n1),
+            overwritten
+        factor: exp(-D t_d k^2) on the real-FFT grid, of shape (n0, n1 // 2 + 1) and
+            the density's type
     """
-    spectrum = scipy.fft.rfft2(density)
-    spectrum *= factor
-    density[...] = scipy.fft.irfft2(spectrum, s=density.shape)
+    n0, n1 = density.shape
+    spectrum = _empty_spectrum(factor.shape, density)
+    axes = np.arange(2)
+    rocket_fft.r2c(density, spectrum, axes, True, 1.0, 1)
+    for i in range(factor.shape[0]):
+        for j in range(factor.shape[1]):
+            spectrum[i, j] *= factor[i, j]
+    rocket_fft.c2r(spectrum, density, axes, False, 1.0 / (n0 * n1), 1)
