@@ -7,7 +7,7 @@ so that later changes of the package do not move the baseline. It is type-generi
 disc, c, scale_args)`` with ``work = (padded, weight, lower, demand, result)``: the
 first two of shape (n0 + 2 pad, n1 + 2 pad), the others (n0, n1); ``disc = (di, dj,
 weights)`` with a multiple of 4 offsets and ``scale_args = (table,)``, table[k] =
-alpha / K * M(k / K).
+alpha / K * M(k / K). ``diffuse_0_2_0(density, factor)`` is 0.2.0's second stage.
 
 Two passes over the whole disc, rows in parallel: the first sums each site's lower
 neighbours and their G, the second gathers what each site receives, so every
@@ -17,6 +17,8 @@ unordered pair is compared and its G evaluated twice per pass.
 from __future__ import annotations
 
 import numba as nb
+import rocket_fft  # noqa: F401 (registers scipy.fft with numba)
+import scipy.fft
 
 FASTMATH = {"contract"}
 
@@ -147,3 +149,12 @@ def transfer_0_2_0(density, out, work, disc, c, scale_args):
         for j in range(n1):
             out[i, j] = result[i, j]
     return case2
+
+
+@nb.njit(cache=True)
+def diffuse_0_2_0(density, factor):
+    """0.2.0's second stage: the real FFT times `factor`, transformed back, in place
+    (rocket-fft's ``scipy.fft`` overloads)."""
+    spectrum = scipy.fft.rfft2(density)
+    spectrum *= factor
+    density[...] = scipy.fft.irfft2(spectrum, s=density.shape)

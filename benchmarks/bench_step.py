@@ -1,24 +1,27 @@
-"""Cost of one step of the granular map, against pdegran 0.1.0's kernel.
+"""Cost of one step of the granular map, against pdegran 0.2.0's.
 
 Prints, in one run, medians of timings taken in turn (so a slow phase of the shared
 machine affects all candidates alike) and the medians of the per-round ratios:
 
 1. float64, grids 64^2..512^2, R = 3, 6, 12: the first stage (grain transfer) and a
-   full step, new against 0.1.0 (``_kernel_0_1_0.py``, kept as data), the new first
+   full step, new against 0.2.0 (``_kernel_0_2_0.py``, kept as data), the new first
    stage's throughput in pair-visits per second (one pair-visit = one site-neighbour
    pair in one pass; a step visits 2 N K pairs) and nanoseconds per pair-visit
    (constant when the cost grows as N K). A full step is the solver loop's work for
-   one step: 0.1.0's kernel, SciPy's FFT diffusion and the finiteness check, against
-   the model's step (``eq.make_steps``) and the same check; section 4 times
-   ``eq.solve`` itself.
-2. float32 against float64 (first stage and full step, new kernel).
+   one step: 0.2.0's step (its kernel and compiled spectral diffusion on a copy of
+   the state) and the finiteness check, against the model's step
+   (``eq.make_steps``) and the same check; section 4 times ``eq.solve`` itself.
+2. float32 against float64 (first stage and full step), now and in 0.2.0.
 3. The area disc against the lattice disc (first stage, R = 6).
 4. Single-threaded small grids (32^2, 64^2, R = 6), where sweeps run many grids on
    worker processes: the full step, the two stages alone, the rest (the solver's
-   loop), and numba's allocations per step, for 0.1.0 and now.
+   loop), and numba's allocations per step, for 0.2.0 and now.
 5. The readable NumPy twin against the kernel (128^2, R = 6).
 6. With ``--threads 2`` (and NUMBA_NUM_THREADS >= 2), a full step on 2 threads
-   against 1.
+   against 1 (``--thread-size``, 512^2 by default).
+
+On one numba thread the clock is the process's CPU time, which a shared machine's
+other jobs do not inflate by descheduling it; on more, wall time.
 
 Run: ``NUMBA_NUM_THREADS=1 python benchmarks/bench_step.py [--sizes 64 128]
 [--radii 6] [--rounds 7] [--threads 2]``. The machine is shared: trust ratios, not
@@ -28,6 +31,7 @@ absolute times.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import statistics
 import sys
@@ -45,30 +49,47 @@ from scipy import fft
 import pdegran
 from pdegran.models.granular import Condition, TransferStage
 from pdegran.models.granular._transfer_numpy import transfer_numpy
-from pdegran.models.granular.disc import disc_offsets, disc_reach
+from pdegran.models.granular.disc import make_disc
 
-sys.path.insert(0, str(Path(__file__).parent))
-from _kernel_0_1_0 import transfer_0_1_0
+
+def load_baseline(name: str):
+    """The module `name` beside this file (a baseline kept as data)."""
+    path = Path(__file__).with_name(f"{name}.py")
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+baseline_0_2_0 = load_baseline("_kernel_0_2_0")
+
+
+def clock() -> float:
+    """CPU time of the process on one numba thread, else wall time (seconds)."""
+    return time.process_time() if nb.get_num_threads() == 1 else time.perf_counter()
 
 
 class InTurn:
     """Timings of several candidates taken in turn, and ratios per round."""
 
-    def __init__(self, candidates: dict, rounds: int, seconds: float = 0.03):
+    def __init__(
+        self, candidates: dict, rounds: int, seconds: float = 0.03, clock=clock
+    ):
         """Time each candidate once per round, over enough calls for `seconds`."""
         calls = {}
         for name, func in candidates.items():
             func()  # warm up
-            start = time.perf_counter()
+            start = clock()
             func()
-            calls[name] = max(1, round(seconds / (time.perf_counter() - start)))
+            calls[name] = max(1, round(seconds / max(clock() - start, 1e-6)))
         self.samples = {name: [] for name in candidates}
         for _ in range(rounds):
             for name, func in candidates.items():
-                start = time.perf_counter()
+                start = clock()
                 for _ in range(calls[name]):
                     func()
-                self.samples[name].append((time.perf_counter() - start) / calls[name])
+                self.samples[name].append((clock() - start) / calls[name])
 
     def median(self, name: str) -> float:
         """The median time per call of `name`."""
@@ -89,30 +110,43 @@ def patterned_state(size: int, dtype=np.float64) -> pde.ScalarField:
 
 
 class Baseline:
-    """0.1.0's first stage and full step (its kernel, SciPy's FFT, the loop's check)."""
+    """0.2.0's first stage and full step (its kernel and spectral diffusion)."""
 
-    def __init__(self, shape, radius, diffusion=3.65):
-        self.di, self.dj = disc_offsets(radius, 1.0)
-        self.pad = disc_reach(radius, 1.0)
-        padded = (shape[0] + 2 * self.pad, shape[1] + 2 * self.pad)
-        self.padded, self.weight = np.empty(padded), np.empty(padded)
-        ky = 2 * np.pi * fft.fftfreq(shape[0])
-        kx = 2 * np.pi * fft.rfftfreq(shape[1])
-        self.factor = np.exp(-diffusion * (ky[:, None] ** 2 + kx[None, :] ** 2))
-        self.shape = shape
+    def __init__(self, shape, radius, diffusion=3.65, dtype=np.float64):
+        disc = make_disc(radius, 1.0)
+        pad = disc.reach
+        padded = (shape[0] + 2 * pad, shape[1] + 2 * pad)
+        sizes = (padded, padded, shape, shape, shape)
+        self.work = tuple(np.empty(size, dtype) for size in sizes)
+        self.disc = (disc.di, disc.dj, disc.weights.astype(dtype))
+        status = np.arange(1, disc.size + 1) / disc.size
+        table = np.concatenate([[0.0], 3.0 / disc.size * status**-3.0])
+        self.scale_args = (table.astype(dtype),)
+        self.c = dtype(0.7)
+        k0 = 2 * np.pi * fft.fftfreq(shape[0])
+        k1 = 2 * np.pi * fft.rfftfreq(shape[1])
+        factor = np.exp(-diffusion * (k0[:, None] ** 2 + k1[None, :] ** 2))
+        self.factor = factor.astype(dtype)
+        self.step_work = np.empty(shape, dtype)
 
     def transfer(self, density, out):
-        args = (self.padded, self.weight, self.di, self.dj, self.pad)
-        return transfer_0_1_0(density, *args, 3.0, -3.0, 0.7, out)
+        kernel = baseline_0_2_0.transfer_0_2_0
+        return int(kernel(density, out, self.work, self.disc, self.c, self.scale_args))
+
+    def diffuse(self, density):
+        baseline_0_2_0.diffuse_0_2_0(density, self.factor)
+
+    def step(self, data):
+        """0.2.0's ``make_steps`` step: both stages on a contiguous copy."""
+        work = self.step_work
+        work[...] = data
+        case2 = self.transfer(work, work)
+        self.diffuse(work)
+        data[...] = work
+        return case2
 
     def steps(self, data, number):
-        for _ in range(number):
-            self.transfer(data, data)
-            spectrum = fft.rfft2(data)
-            spectrum *= self.factor
-            data[...] = fft.irfft2(spectrum, s=self.shape)
-            if not np.isfinite(data.sum()):
-                raise FloatingPointError
+        run_steps(self.step, data, number)
 
 
 def run_steps(step, data, number):
@@ -129,11 +163,11 @@ def squares_model(radius: float) -> pdegran.GranularPDE:
 
 
 def table_stage_and_step(sizes, radii, rounds):
-    """Section 1: new against 0.1.0 in float64."""
-    print("\n1. float64, new against 0.1.0 (ratios < 1: faster)")
+    """Section 1: new against 0.2.0 in float64."""
+    print("\n1. float64, new against 0.2.0 (ratios < 1: faster)")
     print(
-        f"{'grid':>7} {'R':>3} {'K':>4} {'stage 1':>9} {'new/0.1.0':>9} "
-        f"{'full step':>10} {'new/0.1.0':>9} {'pairs/s':>9} {'ns/pair':>7}"
+        f"{'grid':>7} {'R':>3} {'K':>4} {'stage 1':>9} {'new/0.2.0':>9} "
+        f"{'full step':>10} {'new/0.2.0':>9} {'pairs/s':>9} {'ns/pair':>7}"
     )
     for size in sizes:
         state = patterned_state(size)
@@ -181,9 +215,12 @@ def step_estimate(stage, density) -> float:
 
 
 def table_float32(sizes, rounds, radius=6.0):
-    """Section 2: float32 against float64, new kernel."""
-    print("\n2. float32 against float64 (new kernel, R = 6)")
-    print(f"{'grid':>7} {'stage 1 f32/f64':>16} {'full step f32/f64':>18}")
+    """Section 2: float32 against float64, now and in 0.2.0."""
+    print("\n2. float32 against float64 (R = 6)")
+    print(
+        f"{'grid':>7} {'stage 1 f32/f64':>16} {'full step f32/f64':>18} "
+        f"{'0.2.0: stage 1':>15} {'full step':>10}"
+    )
     for size in sizes:
         print(row_float32(patterned_state(size), radius, rounds))
 
@@ -199,18 +236,26 @@ def row_float32(state64, radius, rounds) -> str:
     o64, o32 = np.empty_like(d64), np.empty_like(d32)
     steps = max(2, round(0.05 / step_estimate(stage64, d64)))
     step64, step32 = (eq.make_steps(s)[0] for s in (state64, state32))
+    old64 = Baseline(shape, radius)
+    old32 = Baseline(shape, radius, dtype=np.float32)
     result = InTurn(
         {
             "f64 first": lambda: stage64(d64, o64),
             "f32 first": lambda: stage32(d32, o32),
             "f64 full": lambda: run_steps(step64, d64.copy(), steps),
             "f32 full": lambda: run_steps(step32, d32.copy(), steps),
+            "old f64 first": lambda: old64.transfer(d64, o64),
+            "old f32 first": lambda: old32.transfer(d32, o32),
+            "old f64 full": lambda: old64.steps(d64.copy(), steps),
+            "old f32 full": lambda: old32.steps(d32.copy(), steps),
         },
         rounds,
     )
     return (
         f"{shape[0]:>5}^2 {result.ratio('f32 first', 'f64 first'):>16.2f} "
-        f"{result.ratio('f32 full', 'f64 full'):>18.2f}"
+        f"{result.ratio('f32 full', 'f64 full'):>18.2f} "
+        f"{result.ratio('old f32 first', 'old f64 first'):>15.2f} "
+        f"{result.ratio('old f32 full', 'old f64 full'):>10.2f}"
     )
 
 
@@ -248,11 +293,11 @@ def allocations_per_call(func, calls: int = 20) -> float:
 
 
 def table_small(rounds, sizes=(32, 64), radius=6.0):
-    """Section 4: single-threaded small grids, 0.1.0 against now."""
+    """Section 4: single-threaded small grids, 0.2.0 against now."""
     print(f"\n4. small grids, one thread (R = {radius:g}), times per step")
     print(
         f"{'grid':>7} {'':>6} {'full step':>10} {'stage 1':>9} {'stage 2':>9} "
-        f"{'loop':>8} {'allocs':>7} {'new/0.1.0':>10}"
+        f"{'loop':>8} {'allocs':>7} {'new/0.2.0':>10}"
     )
     threads = nb.get_num_threads()
     nb.set_num_threads(1)
@@ -264,7 +309,7 @@ def table_small(rounds, sizes=(32, 64), radius=6.0):
 
 
 def rows_small(state, radius, rounds, steps=200) -> str:
-    """The two rows (0.1.0 and now) of section 4 for one grid."""
+    """The two rows (0.2.0 and now) of section 4 for one grid."""
     data = state.data.copy()
     out = np.empty_like(data)
     baseline = Baseline(data.shape, radius)
@@ -272,18 +317,13 @@ def rows_small(state, radius, rounds, steps=200) -> str:
     ((transfer, diffusion),) = eq.make_stages(state)
     step = eq.make_steps(state)[0]
 
-    def old_second():
-        spectrum = fft.rfft2(out)
-        spectrum *= baseline.factor
-        out[...] = fft.irfft2(spectrum, s=baseline.shape)
-
     result = InTurn(
         {
             "old full": lambda: baseline.steps(data, steps),
             "new full": lambda: eq.solve(state, t_range=steps, tracker=None),
             "old first": lambda: baseline.transfer(data, out),
             "new first": lambda: transfer(data, out),
-            "old second": old_second,
+            "old second": lambda: baseline.diffuse(out),
             "new second": lambda: diffusion(out),
         },
         rounds,
@@ -293,7 +333,7 @@ def rows_small(state, radius, rounds, steps=200) -> str:
         "new": allocations_per_call(lambda: step(data)),
     }
     rows = []
-    for label, key in (("0.1.0", "old"), ("now", "new")):
+    for label, key in (("0.2.0", "old"), ("now", "new")):
         full = result.median(f"{key} full") / steps
         first = result.median(f"{key} first")
         second = result.median(f"{key} second")
@@ -326,22 +366,25 @@ def table_numpy(rounds):
     )
 
 
-def table_threads(threads: int, rounds: int, size: int = 128):
-    """Section 6: a full step on several threads against one."""
+def table_threads(threads: int, rounds: int, size: int = 512):
+    """Section 6: a full step on several threads against one (wall time)."""
     available = nb.config.NUMBA_NUM_THREADS
     if threads > available:
         print(f"\n6. threads: skipped, NUMBA_NUM_THREADS={available} < {threads}")
         return
     state = patterned_state(size)
     eq = squares_model(6.0)
-    steps = 40
+    step = eq.make_steps(state)[0]
+    data = state.data.copy()
+    steps = max(2, round(2e6 / size**2))
 
     def run(number):
         nb.set_num_threads(number)
-        eq.solve(state, t_range=steps, tracker=None)
+        run_steps(step, data, steps)
 
     try:
-        result = InTurn({"1": lambda: run(1), "n": lambda: run(threads)}, rounds)
+        candidates = {"1": lambda: run(1), "n": lambda: run(threads)}
+        result = InTurn(candidates, rounds, clock=time.perf_counter)
     finally:
         nb.set_num_threads(available)
     print(
@@ -357,6 +400,8 @@ def main() -> None:
     parser.add_argument("--radii", type=float, nargs="+", default=[3, 6, 12])
     parser.add_argument("--rounds", type=int, default=7)
     parser.add_argument("--threads", type=int, default=0)
+    parser.add_argument("--thread-size", type=int, default=512)
+    parser.add_argument("--sections", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6])
     args = parser.parse_args()
     start = time.perf_counter()
     patterned_state(64)
@@ -364,13 +409,17 @@ def main() -> None:
         f"numba threads: {nb.get_num_threads()}; first call (compilation or the numba "
         f"cache): {time.perf_counter() - start:.2f} s"
     )
-    table_stage_and_step(args.sizes, args.radii, args.rounds)
-    table_float32(args.sizes, args.rounds)
-    table_area(args.rounds)
-    table_small(args.rounds)
-    table_numpy(args.rounds)
-    if args.threads > 1:
-        table_threads(args.threads, args.rounds)
+    tables = {
+        1: lambda: table_stage_and_step(args.sizes, args.radii, args.rounds),
+        2: lambda: table_float32(args.sizes, args.rounds),
+        3: lambda: table_area(args.rounds),
+        4: lambda: table_small(args.rounds),
+        5: lambda: table_numpy(args.rounds),
+        6: lambda: table_threads(args.threads, args.rounds, args.thread_size),
+    }
+    for section in args.sections:
+        if section != 6 or args.threads > 1:
+            tables[section]()
 
 
 if __name__ == "__main__":
