@@ -19,6 +19,10 @@ machine affects all candidates alike) and the medians of the per-round ratios:
 5. The readable NumPy twin against the kernel (128^2, R = 6).
 6. With ``--threads 2`` (and NUMBA_NUM_THREADS >= 2), a full step on 2 threads
    against 1 (``--thread-size``, 512^2 by default).
+7. The vector width of the first stage's inner loops as numba compiles them, and the
+   first stage with 512-bit vectors against it: the same code in processes run in
+   turn, one with LLVM's preference for 256-bit vectors switched off
+   (``NUMBA_CPU_FEATURES=<host features>,-prefer-256-bit``, process-wide).
 
 On one numba thread the clock is the process's CPU time, which a shared machine's
 other jobs do not inflate by descheduling it; on more, wall time.
@@ -32,9 +36,13 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import json
 import os
+import re
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -393,6 +401,103 @@ def table_threads(threads: int, rounds: int, size: int = 512):
     )
 
 
+VECTOR_PROBE = """
+import json, statistics, sys, time
+import numpy as np
+from pdegran.models.granular import Condition, TransferStage
+size, radius, rounds = int(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3])
+density = 10 + np.random.default_rng(0).uniform(-5, 5, (size, size))
+result = {}
+for dtype in ("float64", "float32"):
+    data = density.astype(dtype)
+    cond = Condition(alpha=3, epsilon=-3, radius=radius, c=0.7)
+    stage, out = TransferStage(data.shape, 1.0, cond, dtype=dtype), np.empty_like(data)
+    stage(data, out)
+    samples = []
+    for _ in range(rounds):
+        start = time.process_time()
+        stage(data, out)
+        samples.append(time.process_time() - start)
+    result[dtype] = statistics.median(samples) / (2 * data.size * stage.disc_size)
+print(json.dumps(result))
+"""
+
+
+def loop_registers() -> dict:
+    """The vector registers of each first-stage sweep's innermost vector loop."""
+    from pdegran.models.granular import _transfer_kernel as kernel
+
+    stage = TransferStage((64, 64), 1.0, Condition(alpha=3, epsilon=-3, radius=6))
+    padded, weight, lower, demand, result = stage._work
+    di, dj, weights = stage._disc
+    args = {
+        "_sum_lower": (padded, 6, 0, di, dj, weights, 0.7, lower[0], demand[0]),
+        "_gather_higher": (padded, weight, 6, 0, di, dj, weights, 0.7, result[0]),
+    }
+    found = {}
+    for name, call in args.items():
+        helper = getattr(kernel, name)
+        fresh = nb.njit(**helper.targetoptions)(helper.py_func)  # not from the cache
+        fresh(*call)
+        asm = next(iter(fresh.inspect_asm().values()))
+        # the loops (backward jumps); the one with most vector instructions is it
+        lines = asm.splitlines()
+        labels = {line[:-1]: n for n, line in enumerate(lines) if line.endswith(":")}
+        best = (0, 0, "")  # vector instructions, -instructions, width
+        for n, line in enumerate(lines):
+            jump = re.match(r"\s+j\w+\s+(\S+)$", line)
+            if jump and labels.get(jump.group(1), n) < n:
+                body = lines[labels[jump.group(1)] : n + 1]
+                vector = [b for b in body if re.search(r"%[yz]mm", b)]
+                width = "zmm" if any("zmm" in b for b in vector) else "ymm"
+                best = max(best, (len(vector), 1 - len(body), width))
+        found[name] = best
+    return found
+
+
+def table_vector_width(rounds, size=128, radius=6.0, turns=3):
+    """Section 7: the inner loops' vector width, and 512-bit vectors against it."""
+    registers = loop_registers()
+    print("\n7. vector width (float64 kernel, R = 6)")
+    for name, (vector, width, instructions) in registers.items():
+        print(
+            f"   {name}: innermost loop {instructions} instructions, {vector} on "
+            f"{width} registers (one iteration: 4 offsets x "
+            f"{ {'xmm': 2, 'ymm': 4, 'zmm': 8}[width] } sites)"
+        )
+    import llvmlite.binding as llvm
+
+    llvm.initialize_native_target()
+    features = llvm.get_host_cpu_features().flatten()
+    wide = {
+        "NUMBA_CPU_NAME": llvm.get_host_cpu_name(),
+        "NUMBA_CPU_FEATURES": f"{features},-prefer-256-bit",
+    }
+    samples = {"default": [], "512-bit": []}
+    with tempfile.TemporaryDirectory() as cache:
+        wide["NUMBA_CACHE_DIR"] = cache  # its own compiled code
+        for _ in range(turns):
+            for label, extra in (("default", {}), ("512-bit", wide)):
+                env = dict(os.environ, NUMBA_NUM_THREADS="1", **extra)
+                command = [sys.executable, "-c", VECTOR_PROBE, str(size), str(radius)]
+                output = subprocess.run(
+                    [*command, str(rounds * 3)],
+                    env=env,
+                    capture_output=True,
+                    text=True,
+                    check=True,
+                ).stdout
+                samples[label].append(json.loads(output.splitlines()[-1]))
+    for dtype in ("float64", "float32"):
+        default = statistics.median(s[dtype] for s in samples["default"])
+        wide_time = statistics.median(s[dtype] for s in samples["512-bit"])
+        print(
+            f"   {dtype}, {size}^2: {default * 1e9:.3f} ns per pair-visit by default, "
+            f"{wide_time * 1e9:.3f} with 512-bit vectors ({wide_time / default:.2f}x; "
+            f"medians of {turns} processes each, in turn)"
+        )
+
+
 def main() -> None:
     """Print all tables."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -401,7 +506,9 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=7)
     parser.add_argument("--threads", type=int, default=0)
     parser.add_argument("--thread-size", type=int, default=512)
-    parser.add_argument("--sections", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6])
+    parser.add_argument(
+        "--sections", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6, 7]
+    )
     args = parser.parse_args()
     start = time.perf_counter()
     patterned_state(64)
@@ -416,6 +523,7 @@ def main() -> None:
         4: lambda: table_small(args.rounds),
         5: lambda: table_numpy(args.rounds),
         6: lambda: table_threads(args.threads, args.rounds, args.thread_size),
+        7: lambda: table_vector_width(args.rounds),
     }
     for section in args.sections:
         if section != 6 or args.threads > 1:

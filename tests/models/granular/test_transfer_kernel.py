@@ -159,6 +159,27 @@ def test_result_does_not_depend_on_thread_count(rng):
     np.testing.assert_array_equal(serial, pdegran.transfer(density, **params))
 
 
+@pytest.mark.skipif(
+    nb.config.NUMBA_NUM_THREADS < 2, reason="needs numba to allow two threads"
+)
+@pytest.mark.parametrize(
+    ("disc", "dtype"), [("area", np.float64), ("lattice", np.float32)]
+)
+def test_variants_do_not_depend_on_thread_count(rng, disc, dtype):
+    """The area disc and float32 give the same bits on one thread and on two."""
+    density = random_field(rng, (64, 64), "rough").astype(dtype)
+    params = {"alpha": 3.0, "epsilon": -3.0, "radius": 6.0, "disc": disc}
+    threads = nb.get_num_threads()
+    results = []
+    try:
+        for number in (1, 2):
+            nb.set_num_threads(number)
+            results.append(pdegran.transfer(density, **params))
+    finally:
+        nb.set_num_threads(threads)
+    np.testing.assert_array_equal(*results)
+
+
 @pytest.mark.parametrize(("shape", "pad"), [((8, 8), 1), ((12, 20), 5), ((7, 9), 3)])
 def test_fill_halo_equals_numpy_wrap_padding(rng, shape, pad):
     """The compiled halo fill is np.pad(..., mode="wrap")."""
