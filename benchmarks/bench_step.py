@@ -427,7 +427,8 @@ def loop_registers() -> dict:
     """The vector registers of each first-stage sweep's innermost vector loop."""
     from pdegran.models.granular import _transfer_kernel as kernel
 
-    stage = TransferStage((64, 64), 1.0, Condition(alpha=3, epsilon=-3, radius=6))
+    cond = Condition(alpha=3, epsilon=-3, radius=6, c=0.7)
+    stage = TransferStage((64, 64), 1.0, cond)
     padded, weight, lower, demand, result = stage._work
     di, dj, weights = stage._disc
     args = {
@@ -437,20 +438,23 @@ def loop_registers() -> dict:
     found = {}
     for name, call in args.items():
         helper = getattr(kernel, name)
-        fresh = nb.njit(**helper.targetoptions)(helper.py_func)  # not from the cache
+        options = {k: v for k, v in helper.targetoptions.items() if k != "nopython"}
+        fresh = nb.njit(**options)(helper.py_func)  # compiled here, not from the cache
         fresh(*call)
         asm = next(iter(fresh.inspect_asm().values()))
-        # the loops (backward jumps); the one with most vector instructions is it
+        # the loops (backward jumps); the sweep is the one of most vector density
         lines = asm.splitlines()
         labels = {line[:-1]: n for n, line in enumerate(lines) if line.endswith(":")}
-        best = (0, 0, "")  # vector instructions, -instructions, width
+        best = (0, 0, 0, "")  # share of vector instructions, them, all, width
         for n, line in enumerate(lines):
             jump = re.match(r"\s+j\w+\s+(\S+)$", line)
             if jump and labels.get(jump.group(1), n) < n:
                 body = lines[labels[jump.group(1)] : n + 1]
                 vector = [b for b in body if re.search(r"%[yz]mm", b)]
                 width = "zmm" if any("zmm" in b for b in vector) else "ymm"
-                best = max(best, (len(vector), 1 - len(body), width))
+                if len(vector) >= 8:  # the vectorised sweep, not a scalar remainder
+                    share = len(vector) / (len(body) - 1)
+                    best = max(best, (share, len(vector), len(body) - 1, width))
         found[name] = best
     return found
 
@@ -459,11 +463,12 @@ def table_vector_width(rounds, size=128, radius=6.0, turns=3):
     """Section 7: the inner loops' vector width, and 512-bit vectors against it."""
     registers = loop_registers()
     print("\n7. vector width (float64 kernel, R = 6)")
-    for name, (vector, width, instructions) in registers.items():
+    for name, (_, vector, instructions, width) in registers.items():
+        lanes = {"ymm": 4, "zmm": 8}[width]
         print(
-            f"   {name}: innermost loop {instructions} instructions, {vector} on "
-            f"{width} registers (one iteration: 4 offsets x "
-            f"{ {'xmm': 2, 'ymm': 4, 'zmm': 8}[width] } sites)"
+            f"   {name}: innermost loop of {instructions} instructions, {vector} on "
+            f"{width} registers; an iteration visits 4 offsets x {lanes} sites, "
+            f"{instructions / (4 * lanes):.2f} instructions per pair-visit"
         )
     import llvmlite.binding as llvm
 
