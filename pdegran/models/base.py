@@ -5,7 +5,7 @@ parameters for one step form a condition (a frozen dataclass derived from
 :class:`MapCondition`); a model holds one or more and applies them in turn, so the step
 from t = n to n + 1 applies ``conditions[n % len(conditions)]`` with n absolute. The
 model builds, for a given state, one compiled step per condition
-(:meth:`MapPDE.make_steps`); :class:`~pdegran.GranularMapSolver` loops over them.
+(:meth:`MapPDE.make_steps`); :class:`~pdegran.MapSolver` loops over them.
 """
 
 from __future__ import annotations
@@ -14,16 +14,19 @@ import dataclasses
 import math
 from abc import abstractmethod
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
+import numpy as np
 from pde import PDEBase
+from pde.solvers import registered_solvers
 
-from ..validation import check_finite_number
+from ..core.validation import check_finite_number
 
 if TYPE_CHECKING:
     from collections.abc import Callable
 
-    import numpy as np
+    from pde import CartesianGrid
     from pde.fields.base import FieldBase
 
 
@@ -89,6 +92,17 @@ def check_time_step(dt: float | None) -> None:
         raise ValueError(msg)
 
 
+def _advances_maps(solver: Any) -> bool:
+    """Whether `solver` (a registered name or a solver class) advances map models.
+
+    A map solver declares the unit of its time steps, :data:`TIME_UNIT`; the check
+    looks it up in py-pde's public registry and needs no import of the solver.
+    """
+    if isinstance(solver, str):
+        solver = registered_solvers().get(solver)
+    return isinstance(solver, type) and getattr(solver, "time_unit", None) == TIME_UNIT
+
+
 class MapCondition:
     """Base of the parameter sets of one step of a map model (frozen dataclasses).
 
@@ -97,8 +111,8 @@ class MapCondition:
     """
 
     bounds: ClassVar[dict[str, dict[str, Any]]] = {}
-    """dict: keyword arguments of :func:`~pdegran.validation.check_finite_number` for
-    each numeric field"""
+    """dict: keyword arguments of
+    :func:`~pdegran.core.validation.check_finite_number` for each numeric field"""
 
     def __post_init__(self) -> None:
         for name, bounds in self.bounds.items():
@@ -121,12 +135,122 @@ class MapCondition:
         return dataclasses.asdict(self)
 
 
-class MapPDE(PDEBase):
+@dataclass(frozen=True)
+class Onset:
+    """Where the flat state of a model first becomes unstable, as its parameter grows.
+
+    The critical mode is one of the wave vectors at which the growth (factor or rate,
+    see :meth:`PatternModel.linear_growth`) first crosses the stability limit.
+    """
+
+    parameter: str
+    """str: the name of the control parameter (e.g. "alpha", "r", "gamma")"""
+    value: float
+    """float: its critical value"""
+    wavevector: tuple[float, float]
+    """tuple: one critical wave vector (k along axis 0, k along axis 1)"""
+
+    @property
+    def wavenumber(self) -> float:
+        """float: |k| of the critical mode"""
+        return float(np.hypot(*self.wavevector))
+
+    @property
+    def wavelength(self) -> float:
+        """float: 2 pi / |k| of the critical mode (inf for the uniform mode)"""
+        k = self.wavenumber
+        return 2 * np.pi / k if k > 0 else math.inf
+
+
+class PatternModel:
+    """The interface every model of pdegran offers, whatever its kind of time.
+
+    A model checks a state before anything runs (:meth:`check_state`), builds its
+    noisy flat state (:meth:`initial_state`) and states the linear stability of that
+    flat state: the growth of every Fourier mode of a grid (:meth:`linear_growth`), the
+    parameter value at which the flat state first becomes unstable
+    (:meth:`flat_onset`) and the wave number that then grows
+    (:meth:`critical_wavenumber`). Arrays and wave vectors are in py-pde's axis order
+    (axis 0 is x; :func:`~pdegran.core.fourier.wavevectors`). For a map,
+    :attr:`growth_kind` is ``"factor"``: each step multiplies a mode by the returned
+    value, and the flat state is unstable where its modulus exceeds 1 (a factor
+    below -1 gives a period-2 pattern). A continuous-time model returns the growth
+    ``"rate"``: unstable where it is positive.
+    """
+
+    growth_kind: ClassVar[str] = "factor"
+    """str: "factor" (per step, maps) or "rate" (per unit time, continuous models)"""
+
+    @abstractmethod
+    def check_state(self, state: FieldBase) -> None:
+        """Check that the model can advance `state`; raise :class:`ValueError` if not.
+
+        Args:
+            state (:class:`~pde.fields.base.FieldBase`): The state to check
+        """
+
+    @abstractmethod
+    def initial_state(
+        self,
+        grid: CartesianGrid,
+        *,
+        seed: int | None = None,
+        rng: np.random.Generator | None = None,
+        **kwargs: Any,
+    ) -> FieldBase:
+        """The model's flat state with small random deviations on `grid`.
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+            seed (int, optional): Seed of a new random generator
+            rng (:class:`~numpy.random.Generator`, optional): Generator to use instead
+            **kwargs: The model's flat state and noise (see the subclass)
+
+        Returns:
+            :class:`~pde.fields.base.FieldBase`: the state
+        """
+
+    @abstractmethod
+    def linear_growth(self, grid: CartesianGrid, **flat: float) -> np.ndarray:
+        """The growth of each Fourier mode of `grid` about the flat state.
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+            **flat: What fixes the flat state, where the model needs it
+
+        Returns:
+            :class:`~numpy.ndarray`: the factor per step (maps) or the rate
+            (continuous time) of every mode of :func:`numpy.fft.fft2`, shape
+            ``grid.shape``
+        """
+
+    @abstractmethod
+    def flat_onset(self, grid: CartesianGrid | None = None, **flat: float) -> Onset:
+        """The critical parameter above which the flat state is linearly unstable.
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`, optional): Take the modes of this
+                grid; without one, all wave vectors of the plane (the continuum)
+            **flat: What fixes the flat state, where the model needs it
+
+        Returns:
+            :class:`Onset`: the parameter, its critical value and a critical mode
+        """
+
+    def critical_wavenumber(
+        self, grid: CartesianGrid | None = None, **flat: float
+    ) -> float:
+        """|k| of the mode that grows first (that of :meth:`flat_onset`)."""
+        return self.flat_onset(grid, **flat).wavenumber
+
+
+class MapPDE(PatternModel, PDEBase):
     """Base of models that map the state from one plate collision to the next.
 
-    Subclasses set :attr:`condition_class` and implement :attr:`parameters` and
-    :meth:`make_steps`; solving, the condition cycle and the refusal of py-pde's
-    integrators are shared. Time counts collisions: one step per unit of t.
+    Subclasses set :attr:`condition_class` and implement :attr:`parameters`,
+    :meth:`make_steps` and the :class:`PatternModel` interface; solving, the condition
+    cycle and the refusal of py-pde's integrators are shared. Time counts collisions:
+    one step per unit of t.
     """
 
     condition_class: ClassVar[type[MapCondition]]
@@ -162,7 +286,7 @@ class MapPDE(PDEBase):
 
     @abstractmethod
     def make_steps(self, state: FieldBase) -> list[Callable[[np.ndarray], Any]]:
-        """Check `state` and build one step per condition for its grid.
+        """Check `state` (:meth:`check_state`) and build one step per condition.
 
         Args:
             state (:class:`~pde.fields.base.FieldBase`): An example of the state
@@ -184,12 +308,12 @@ class MapPDE(PDEBase):
             f"{name} is a map from one layer-plate collision to the next, not a "
             "differential equation: it has no evolution rate, so py-pde's generic "
             "solvers cannot integrate it. Use eq.solve(state, t_range) "
-            "(solver='granular', dt=1) or "
-            "pde.Controller(pdegran.GranularMapSolver(eq), t_range, tracker)."
+            "(solver='map', dt=1) or "
+            "pde.Controller(pdegran.MapSolver(eq), t_range, tracker)."
         )
 
     def solve(
-        self, state, t_range, dt=None, tracker="auto", *, solver="granular", **kwargs
+        self, state, t_range, dt=None, tracker="auto", *, solver="map", **kwargs
     ):
         """Run the map from `state` over `t_range` (in collisions).
 
@@ -201,31 +325,23 @@ class MapPDE(PDEBase):
             t_range (float or tuple): Time range; one unit is one collision
             dt (float): Must be None or 1
             tracker: py-pde trackers, as for :meth:`pde.PDEBase.solve`
-            solver (str or class): "granular" or a subclass of
-                :class:`~pdegran.GranularMapSolver`
+            solver (str or class): "map" (or its older name "granular"), or a
+                subclass of :class:`~pdegran.MapSolver`
             **kwargs: Passed on to :meth:`pde.PDEBase.solve` (e.g. `ret_info`)
 
         Returns:
             The final state, as :meth:`pde.PDEBase.solve` returns it
         """
-        from ..solver import GranularMapSolver
-
         check_time_step(dt)
         check_time_range(t_range)
-        solver_class = solver
-        if isinstance(solver, str):
-            solver_class = GranularMapSolver._subclasses.get(solver)
-        if not (
-            isinstance(solver_class, type)
-            and issubclass(solver_class, GranularMapSolver)
-        ):
+        if not _advances_maps(solver):
             msg = (
                 f"{self.__class__.__name__} cannot use solver {solver!r}. "
                 f"{self.map_only_message}"
             )
             raise ValueError(msg)
         # check before py-pde's trackers start (a storage would create its file)
-        self.make_steps(state)
+        self.check_state(state)
         return super().solve(state, t_range, 1, tracker, solver=solver, **kwargs)
 
     def evolution_rate(self, state, t=0):
