@@ -169,6 +169,15 @@ def resolve_alias(aliases: dict[str, str]):
             )
             if found:
                 return found[0][1]
+        if "." not in target:  # a name imported for type checking only: if unique
+            homes = {home for home in aliases.values() if home.endswith(f".{target}")}
+            if len(homes) == 1:
+                domain = env.get_domain("py")
+                found = domain.resolve_any_xref(
+                    env, node["refdoc"], app.builder, homes.pop(), node, contnode
+                )
+                if found:
+                    return found[0][1]
         return None
 
     return handler
