@@ -429,9 +429,8 @@ def loop_registers() -> dict:
 
     cond = Condition(alpha=3, epsilon=-3, radius=6, c=0.7)
     stage = TransferStage((64, 64), 1.0, cond)
-    padded, weight, result = stage._work
+    padded, weight, lower, demand, result = stage._work
     di, dj, weights = stage._disc
-    lower, demand = np.empty_like(result), np.empty_like(result)
     args = {
         "_sum_lower": (padded, 6, 0, di, dj, weights, 0.7, lower[0], demand[0]),
         "_gather_higher": (padded, weight, 6, 0, di, dj, weights, 0.7, result[0]),

@@ -40,7 +40,6 @@ import types
 from typing import TYPE_CHECKING
 
 import numba as nb
-import numpy as np
 
 from .functions import compiled_function, paper_mobility, paper_slope
 
@@ -206,11 +205,11 @@ def transfer_paper(density, out, work, disc, c, scale_args):
 
     Args:
         density, out: The density before and after, of shape (n0, n1) (axis 0 is x)
-        work: Work arrays (padded, weight, result): the padded density and each
-            site's outflow per unit of G, of shape (n0 + 2 pad, n1 + 2 pad) with pad
-            the disc's reach; each site's new density, of shape (n0, n1) (contiguous,
-            unlike `out` may be, so that the sweeps along axis 1 vectorise). A line's
-            S(N<) / dx^2 and sum of weighted G live in arrays of one line.
+        work: Work arrays (padded, weight, lower, demand, result): the padded density
+            and each site's outflow per unit of G, of shape (n0 + 2 pad, n1 + 2 pad)
+            with pad the disc's reach; each site's S(N<) / dx^2, its sum of weighted
+            G and its new density, of shape (n0, n1) (contiguous, unlike `out` may
+            be, so that the sweeps along axis 1 vectorise)
         disc: The disc's offsets (di along axis 0, dj along axis 1), their number a
             multiple of 4, and their weights
         c: Parameter of G
@@ -221,7 +220,7 @@ def transfer_paper(density, out, work, disc, c, scale_args):
     All floating point arrays and scalars have the density's type.
     Returns the number of sites in Case 2 (all their grains leave).
     """
-    padded, weight, result = work
+    padded, weight, lower, demand, result = work
     di, dj, weights = disc
     n0, n1 = density.shape
     pad = (padded.shape[0] - n0) // 2
@@ -235,10 +234,10 @@ def transfer_paper(density, out, work, disc, c, scale_args):
     case2 = 0
     for k in nb.prange(n0):
         i = nb.int64(k)  # prange's index is unsigned: one signature of each helper
-        lower = np.empty(n1, padded.dtype)  # one line's sums: no (n0, n1) arrays
-        demand = np.empty(n1, padded.dtype)
-        _sum_lower(padded, pad, i, di, dj, weights, c, lower, demand)
-        case2 += _settle(padded, weight, pad, i, lower, demand, scale_args, result[i])
+        _sum_lower(padded, pad, i, di, dj, weights, c, lower[i], demand[i])
+        case2 += _settle(
+            padded, weight, pad, i, lower[i], demand[i], scale_args, result[i]
+        )
     fill_halo(weight, pad)
 
     # pass 2: gather what each higher neighbour sends (the disc is symmetric)

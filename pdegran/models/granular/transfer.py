@@ -74,7 +74,7 @@ class TransferStage:
         self.shape = tuple(shape)
         self.pad = self.disc.reach
         padded_shape = (shape[0] + 2 * self.pad, shape[1] + 2 * self.pad)
-        work = (padded_shape, padded_shape, shape)
+        work = (padded_shape, padded_shape, shape, shape, shape)
         self._work = tuple(np.empty(size, self.dtype) for size in work)
         disc, scalar = self.disc, self.dtype.type
         weights = disc.weights.astype(self.dtype)
