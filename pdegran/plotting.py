@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import matplotlib as mpl
@@ -10,11 +11,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import LightSource
 
+from .core.io import atomic_file
 from .ffmpeg import matplotlib_ffmpeg
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
-    from pathlib import Path
 
     from pde import ScalarField
     from pde.storage.base import StorageBase
@@ -116,7 +117,9 @@ def perspective(
 def _finish(fig: mpl.figure.Figure, filename: str | Path | None) -> mpl.figure.Figure:
     """Save and close `fig` if a filename is given."""
     if filename is not None:
-        fig.savefig(filename, dpi=100)
+        # complete at every moment: a failed write leaves the earlier file
+        with atomic_file(filename) as file:
+            fig.savefig(file, dpi=100, format=Path(filename).suffix[1:] or None)
         plt.close(fig)
         _logger.info("Wrote %s", filename)
     return fig

@@ -99,19 +99,32 @@ class DurableFileStorage(FileStorage):
         self._behind = None
 
     @contextlib.contextmanager
+    def _naming_failures(self) -> Iterator[None]:
+        """Turn a failed write into an :class:`OSError` that names the file.
+
+        HDF5's write errors reach h5py as :class:`RuntimeError`; Python's own carry
+        no file name. The file still holds every frame appended before.
+        """
+        try:
+            yield
+        except (OSError, RuntimeError) as err:
+            raise write_error(err, self.filename) from err
+
+    @contextlib.contextmanager
     def _replacing(self, *, copy: bool = True) -> Iterator[Any]:
         """An open HDF5 copy of the file that replaces the file when the block ends."""
         import h5py
 
         self.close()  # a reading handle would keep the replaced file
         partial = self._beside("partial")
-        if copy:
-            shutil.copyfile(self.filename, partial)
         try:
-            with h5py.File(partial, "a" if copy else "w") as hdf:
-                yield hdf
-                hdf_write_attributes(hdf, self.info)
-            os.replace(partial, self.filename)
+            with self._naming_failures():
+                if copy:
+                    shutil.copyfile(self.filename, partial)
+                with h5py.File(partial, "a" if copy else "w") as hdf:
+                    yield hdf
+                    hdf_write_attributes(hdf, self.info)
+                os.replace(partial, self.filename)
         except BaseException:
             partial.unlink(missing_ok=True)
             raise
@@ -148,7 +161,8 @@ class DurableFileStorage(FileStorage):
             self._direct = data.chunks == (1, *self.data_shape) and (
                 self._deflate or data.compression is None
             )
-        shutil.copyfile(self.filename, self._beside("spare"))
+        with self._naming_failures():
+            shutil.copyfile(self.filename, self._beside("spare"))
         self._behind = []
 
     def start_writing(self, field: FieldBase, info: InfoDict | None = None) -> None:
@@ -206,23 +220,23 @@ class DurableFileStorage(FileStorage):
             msg = f"Writing not initialized. Call `{type(self).__name__}.start_writing`"
             raise RuntimeError(msg)
         frame = (self._encode(data), float(time))
-        try:
-            if self._behind is None:  # no hard links: write a copy of the file
-                with self._replacing() as hdf:
-                    self._write_frames(hdf, [frame], self._length)
-            else:
-                start = self._length - len(self._behind)
-                with h5py.File(self._beside("spare"), "a") as hdf:
-                    self._write_frames(hdf, [*self._behind, frame], start)
-                    hdf_write_attributes(hdf, self.info)
-                self._swap()
-                if self._behind is not None:
-                    self._behind = [frame]
-        except (OSError, RuntimeError) as err:  # HDF5's write errors: RuntimeError
-            # the file still holds every earlier frame; the spare may be half written
-            with contextlib.suppress(OSError):
-                self._remove_beside()
-            raise write_error(err, self.filename) from err
+        if self._behind is None:  # no hard links: write a copy of the file
+            with self._replacing() as hdf:
+                self._write_frames(hdf, [frame], self._length)
+        else:
+            try:
+                with self._naming_failures():
+                    start = self._length - len(self._behind)
+                    with h5py.File(self._beside("spare"), "a") as hdf:
+                        self._write_frames(hdf, [*self._behind, frame], start)
+                        hdf_write_attributes(hdf, self.info)
+                    self._swap()
+            except OSError:
+                with contextlib.suppress(OSError):  # the spare may be half written
+                    self._remove_beside()
+                raise
+            if self._behind is not None:
+                self._behind = [frame]
         self._length += 1
 
     def _swap(self) -> None:

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from ..core.io import json_native, write_atomic
+from ..core.io import json_native, write_atomic, write_npz
 
 
 class TrackedSeries:
@@ -67,7 +67,7 @@ class TrackedSeries:
         if path.suffix == ".json":
             write_atomic(path, json.dumps(self.to_dict(), allow_nan=False))
         elif path.suffix == ".npz":
-            np.savez(path, **self.data)
+            write_npz(path, **self.data)
         else:
             msg = f"Tracker data can be written to .json or .npz, not {path.name!r}"
             raise ValueError(msg)
