@@ -1,12 +1,43 @@
-"""Shared fixtures and settings for the pdegran test suite."""
+"""Shared fixtures and settings for the pdegran test suite.
+
+``pytest -q`` runs the quick suite; the tests marked ``slow`` (long runs, killed
+processes, whole scenes, the examples) run with ``pytest -q -m slow``. Tests that
+compare one numba thread with two skip where numba has one thread (e.g. under
+``NUMBA_NUM_THREADS=1``); with ``PDEGRAN_REQUIRE_THREADS=2`` in the environment (as
+``.ci/run`` sets it) the session refuses to start unless numba may use two threads.
+"""
 
 from __future__ import annotations
+
+import os
 
 import matplotlib as mpl
 import numpy as np
 import pytest
 
 mpl.use("Agg")
+
+REQUIRE_THREADS = "PDEGRAN_REQUIRE_THREADS"
+"""str: environment variable naming the numba threads that the session must allow"""
+
+
+def required_threads() -> int:
+    """The numba threads the environment requires, 0 if it requires none."""
+    return int(os.environ.get(REQUIRE_THREADS) or 0)
+
+
+def pytest_configure(config):
+    """Refuse to start where threads are required but numba may not use them."""
+    import numba as nb
+
+    needed = required_threads()
+    if needed > nb.config.NUMBA_NUM_THREADS:
+        msg = (
+            f"{REQUIRE_THREADS}={needed}, but numba may use "
+            f"{nb.config.NUMBA_NUM_THREADS} thread(s) (NUMBA_NUM_THREADS): the thread "
+            "determinism tests would not run"
+        )
+        raise pytest.UsageError(msg)
 
 
 @pytest.fixture(autouse=True)
@@ -20,3 +51,16 @@ def _raise_on_floating_point_errors():
 def rng() -> np.random.Generator:
     """A random number generator with a fixed seed, so failures reproduce."""
     return np.random.default_rng(0)
+
+
+@pytest.fixture
+def two_threads() -> int:
+    """Two numba threads: skips where numba has one, fails where they are required."""
+    import numba as nb
+
+    if nb.config.NUMBA_NUM_THREADS < 2:
+        reason = "needs numba to allow two threads (NUMBA_NUM_THREADS >= 2)"
+        if required_threads() >= 2:
+            pytest.fail(reason)
+        pytest.skip(reason)
+    return 2

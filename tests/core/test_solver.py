@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import importlib
 import json
+import math
 
 import numba as nb
 import numpy as np
@@ -22,6 +24,13 @@ def state():
     """A noisy flat layer on a small grid (patterns form within ~30 steps)."""
     grid = pde.CartesianGrid([[0, 48], [0, 48]], 48, periodic=True)
     return pdegran.initial_state(grid, mean=10, noise=1e-3, seed=3)
+
+
+@pytest.fixture
+def small_state():
+    """A noisy flat layer for tests that only count steps."""
+    grid = pde.CartesianGrid([[0, 16], [0, 16]], 16, periodic=True)
+    return pdegran.initial_state(grid, seed=3)
 
 
 def test_solver_is_registered_with_py_pde():
@@ -77,36 +86,66 @@ def test_memory_storage_data_tracker_and_progress(state):
     assert data.data[-1] > data.data[0] + 1  # a pattern grew
 
 
-@pytest.mark.parametrize(
-    "interrupts",
-    [
-        3,
-        [0, 2, 7, 19],
-        "0:00:01",
-        pde.LogarithmicInterrupts(1, 2),
-        pde.GeometricInterrupts(1, 2),
-    ],
-)
-def test_interrupts_of_every_kind(state, interrupts):
-    """Constant, fixed, real-time, logarithmic and geometric interrupts work."""
-    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=4)
-    storage = pde.MemoryStorage()
-    eq.solve(state, t_range=20, tracker=storage.tracker(interrupts))
-    assert len(storage) >= 1
-    assert all(float(t).is_integer() for t in storage.times)
+class SlowClock:
+    """A stand-in for the time module whose clock runs 1000 s per reading."""
+
+    def __init__(self):
+        self.now = 0.0
+
+    def monotonic(self) -> float:
+        self.now += 1000.0
+        return self.now
+
+
+def first_steps_at_or_after(times, t_end=20):
+    """The step each interrupt time lands on: the first integer step >= t."""
+    return [math.ceil(t) for t in times if t <= t_end]
 
 
 @pytest.mark.parametrize(
     ("interrupts", "times"),
-    [(3, [0, 3, 6, 9, 12, 15, 18]), ([0, 2, 7, 19], [0, 2, 7, 19]), (2.5, None)],
+    [
+        (3, list(range(0, 20, 3))),  # 0, 3, ..., 18 (no frame at 20)
+        ([0, 2, 7, 19], [0, 2, 7, 19]),
+        (2.5, first_steps_at_or_after(2.5 * np.arange(9))),  # 0, 3, 5, 8, ..., 20
+        # t_i = t_0 + dt_0 (f^i - 1) / (f - 1), py-pde's logarithmic interrupts
+        (pde.LogarithmicInterrupts(1, 2), [2**i - 1 for i in range(5)]),
+        (
+            pde.LogarithmicInterrupts(1.5, 2),
+            first_steps_at_or_after([1.5 * (2**i - 1) for i in range(5)]),
+        ),  # 0, 2, 5, 11
+        # t_i = scale f^i, i >= 0: no frame at t = 0
+        (pde.GeometricInterrupts(1, 2), [1, 2, 4, 8, 16]),
+        # a step lasts longer than the 1 s asked for: a frame at every step
+        ("0:00:01", list(range(21))),
+    ],
+)
+def test_interrupts_of_every_kind(small_state, monkeypatch, interrupts, times):
+    """Constant, fixed, logarithmic, geometric and real-time interrupts store their
+    frames at the first step at or after each interrupt time."""
+    monkeypatch.setattr(
+        importlib.import_module("pde.trackers.interrupts"), "time", SlowClock()
+    )
+    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=3)
+    storage = pde.MemoryStorage()
+    eq.solve(small_state, t_range=20, tracker=storage.tracker(interrupts))
+    assert storage.times == times
+
+
+@pytest.mark.parametrize(
+    ("interrupts", "times"),
+    [
+        (3, [0, 3, 6, 9, 12, 15, 18]),
+        ([0, 2, 7, 19], [0, 2, 7, 19]),
+        (2.5, [0, 3, 5, 8, 10, 13, 15, 18, 20]),
+    ],
 )
 def test_interrupt_times_and_result_do_not_depend_on_trackers(state, interrupts, times):
     """Interrupts land on the requested steps; the final state is the same without."""
     eq = pdegran.GranularPDE(conditions=HEXAGONS, radius=4)
     storage = pde.MemoryStorage()
     result = eq.solve(state, t_range=20, tracker=storage.tracker(interrupts))
-    if times is not None:
-        np.testing.assert_array_equal(storage.times, times)
+    np.testing.assert_array_equal(storage.times, times)
     np.testing.assert_array_equal(
         result.data, eq.solve(state, t_range=20, tracker=None).data
     )
@@ -180,19 +219,17 @@ def test_continue_from_file_storage(state, tmp_path):
     np.testing.assert_array_equal(rest.data, full.data)
 
 
-@pytest.mark.skipif(
-    nb.config.NUMBA_NUM_THREADS < 2, reason="needs numba to allow two threads"
-)
-def test_same_seed_same_result_whatever_the_threads(state):
-    """Runs are deterministic, bit for bit, with 1 or all numba threads."""
+def test_same_seed_same_result_whatever_the_threads(state, two_threads):
+    """Runs are deterministic, bit for bit, with one or two numba threads."""
     eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=4)
     threads = nb.get_num_threads()
     try:
         nb.set_num_threads(1)
         serial = eq.solve(state, t_range=30, tracker=None)
+        nb.set_num_threads(two_threads)
+        parallel = eq.solve(state, t_range=30, tracker=None)
     finally:
         nb.set_num_threads(threads)
-    parallel = eq.solve(state, t_range=30, tracker=None)
     np.testing.assert_array_equal(serial.data, parallel.data)
 
 

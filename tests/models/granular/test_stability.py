@@ -51,15 +51,33 @@ def test_critical_mode_grows_as_the_linear_map_says(factor):
 
 
 def test_onset_of_the_paper_grid_and_its_mode():
-    """128^2, R = 6, D t_d = 3.65: alpha_c = 4.446 at wavelength 12.8 (10 per box)."""
+    """128^2, R = 6, D t_d = 3.65: alpha_c = 4.446 at wavelength 12.8 (10 per box).
+
+    The closed form, written out here with its own disc and wave vectors: at epsilon =
+    0 a mode k is multiplied by (1 - alpha (1 - h(k))) e^{-D t_d k^2}, h(k) the mean
+    of cos(k.q) over the K = 112 lattice offsets 0 < |q| <= 6, so the flat state first
+    loses stability (lambda = -1) at min_k (1 + e^{D t_d k^2}) / (1 - h(k)).
+    """
+    i, j = np.mgrid[-6:7, -6:7]
+    inside = (i**2 + j**2 <= 36) & (i**2 + j**2 > 0)
+    assert inside.sum() == 112  # Gauss's circle problem: N(6) = 113 with the centre
+    k = 2 * np.pi * np.fft.fftfreq(128)  # wave numbers of L = 128, dx = 1
+    k0, k1 = (a.ravel() for a in np.meshgrid(k, k[:65], indexing="ij"))
+    h = np.cos(np.multiply.outer(k0, i[inside]) + np.multiply.outer(k1, j[inside]))
+    h = h.mean(axis=1)
+    with np.errstate(divide="ignore"):  # k = 0 never goes unstable
+        thresholds = (1 + np.exp(3.65 * (k0**2 + k1**2))) / (1 - h)
+    thresholds[(k0 == 0) & (k1 == 0)] = np.inf
+    critical = np.argmin(thresholds)
     onset = flat_onset((128, 128), 1.0, **PAPER)
+    assert onset.alpha == pytest.approx(thresholds[critical], rel=1e-12)
     assert onset.alpha == pytest.approx(4.446156, abs=1e-6)
+    assert 2 * np.pi / np.hypot(k0[critical], k1[critical]) == pytest.approx(12.8)
     assert onset.wavelength == pytest.approx(12.8)
-    h = disc_transform((128, 128), 1.0, 6.0)
     lam = flat_growth_factors((128, 128), 1.0, alpha=onset.alpha, **PAPER)
     assert lam.min() == pytest.approx(-1, abs=1e-12)
     assert lam.max() == pytest.approx(1)  # the mean (k = 0) is conserved
-    assert h[0, 0] == pytest.approx(1)
+    assert disc_transform((128, 128), 1.0, 6.0)[0, 0] == pytest.approx(1)
 
 
 @pytest.mark.parametrize("disc", ["lattice", "area"])

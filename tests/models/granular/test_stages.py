@@ -96,12 +96,29 @@ def test_diffuse_refuses_negative_diffusion():
         pdegran.diffuse(np.ones((8, 8)), diffusion=-1)
 
 
-def test_case2_fraction_is_high_for_peaks():
-    """Isolated high peaks at large alpha send everything they have."""
+def test_lone_peaks_above_case_two_send_everything():
+    """Peaks of 20 on 1 at alpha = 50 send all their grains, equally to each neighbour.
+
+    Each peak has all K = 28 sites of the R = 3 disc lower by 19, a demand of
+    alpha (19 + c 19^2) >> 20: Case 2, which sends sigma = 20 in proportion to G, the
+    same for every neighbour. The background has no lower neighbour and sends nothing;
+    the discs of peaks 8 apart do not overlap. So 16 of 1024 sites are in Case 2.
+    """
     density = np.full((32, 32), 1.0)
     density[::8, ::8] = 20.0
-    assert pdegran.case2_fraction(density, alpha=50, epsilon=0, radius=3) > 0
-    assert (
-        pdegran.case2_fraction(np.full((32, 32), 1.0), alpha=50, epsilon=0, radius=3)
-        == 0
-    )
+    params = {"alpha": 50, "epsilon": 0, "radius": 3}
+    assert pdegran.case2_fraction(density, **params) == 16 / 1024
+    out = pdegran.transfer(density, **params)
+    i, j = np.mgrid[-3:4, -3:4]
+    disc = (i**2 + j**2 <= 9) & (i**2 + j**2 > 0)  # 28 sites
+    assert disc.sum() == 28
+    expected = np.full((32, 32), 1.0)
+    for pi in range(0, 32, 8):
+        for pj in range(0, 32, 8):
+            expected[pi, pj] = 0.0
+            rows, cols = (pi + i[disc]) % 32, (pj + j[disc]) % 32
+            expected[rows, cols] += 20 / 28
+    assert np.all(out[::8, ::8] == 0)  # emptied exactly
+    np.testing.assert_allclose(out, expected, rtol=1e-14)
+    flat = np.full((32, 32), 1.0)
+    assert pdegran.case2_fraction(flat, **params) == 0
