@@ -95,6 +95,41 @@ def test_uniform_field_follows_the_local_map():
     np.testing.assert_allclose(result.data, expected, rtol=1e-14)
 
 
+def test_local_map_and_filter_take_their_literal_values():
+    """M_r(1) = r, M_r(0) = 0, M_r(3) = 3 r e^-2; f(0) = 1, f(k^2 = 2) = (1 + beta)/e;
+    a uniform 1 maps to r, then to r^2 e^{-(r - 1)^2 / 2}."""
+    xi = np.array([0.0, 1.0, 3.0])
+    np.testing.assert_allclose(
+        local_map(xi, 2.5), [0, 2.5, 7.5 * math.exp(-2)], rtol=1e-15
+    )
+    np.testing.assert_allclose(
+        coupling_filter(np.array([0.0, 2.0]), 3.0), [1, 4 / math.e], rtol=1e-15
+    )
+    grid = pde.CartesianGrid([[0, 10], [0, 10]], 16, periodic=True)
+    ones = pde.ScalarField(grid, 1.0)
+    eq = CoupledMapPDE(r=2.5, beta=4.0)
+    once = eq.solve(ones, t_range=1, tracker=None)
+    np.testing.assert_allclose(once.data, 2.5, rtol=1e-14)  # uniform: f(0) = 1
+    twice = eq.solve(ones, t_range=2, tracker=None)
+    np.testing.assert_allclose(twice.data, 6.25 * math.exp(-9 / 8), rtol=1e-14)
+
+
+def test_step_of_stripes_of_zeros_and_ones_is_literal():
+    """Stripes 1, 0, 1, 0 are 1/2 + cos(k x) / 2 with k = pi / dx; at dx = pi / sqrt 2
+    k^2 = 2, so one step gives r/2 (1 +- (1 + beta)/e), computed by hand."""
+    dx = np.pi / np.sqrt(2)
+    grid = pde.CartesianGrid([[0, 8 * dx], [0, 4 * dx]], [8, 4], periodic=True)
+    stripes = np.zeros(grid.shape)
+    stripes[::2] = 1.0
+    r, beta = 1.5, 3.0
+    result = CoupledMapPDE(r=r, beta=beta).solve(
+        pde.ScalarField(grid, stripes), t_range=1, tracker=None
+    )
+    mode = (1 + beta) / math.e
+    expected = np.where(stripes == 1, r / 2 * (1 + mode), r / 2 * (1 - mode))
+    np.testing.assert_allclose(result.data, expected, rtol=1e-13)
+
+
 def test_step_is_local_map_then_filter(rng):
     """One step applies M_r on the grid, then multiplies the FFT by f(k)."""
     grid = pde.CartesianGrid([[0, 12], [0, 8]], [24, 16], periodic=True)

@@ -46,6 +46,52 @@ def test_compiled_rate_equals_numpy_rate(rng, params):
         np.testing.assert_allclose(out, expected, rtol=1e-12, atol=1e-12)
 
 
+PARAMS = {"gamma": 2.7, "omega": 3.0, "b": 2.0, "alpha": 0.2, "beta": 0.1}
+
+
+def hand_states():
+    """States whose rates are computed by hand, on 12 x 4 cells of dx = 1.
+
+    A mode cos(k x) has the 5-point Laplacian (2 cos(k dx) - 2) / dx^2 cos(k x); with a
+    uniform rho the Scharfetter-Gummel flux is -alpha rho grad |psi|^2 exactly, so
+    drho = alpha rho lap |psi|^2, and |psi|^2 = a^2 cos^2(k x) = a^2 (1 + cos 2 k x)/2.
+    """
+    g, w, b, alpha, beta = PARAMS.values()
+    x = np.arange(12)[:, None] + 0.5 + np.zeros((1, 4))
+    k = 2 * np.pi / 12
+    mode, lap = np.cos(k * x), 2 * np.cos(k) - 2
+    zero = np.zeros_like(x)
+    # uniform: u = 0.3, v = -0.4, rho = 0.5 (|psi|^2 = 0.25): rates by hand
+    uniform = [0.3 + zero, -0.4 + zero, 0.5 + zero]
+    yield uniform, [1.485 + zero, 2.68 + zero, zero]
+    # u = a cos(k x), v = 0, rho = c
+    a, c = 0.8, 0.6
+    u = a * mode
+    du = g * u - (1 + u**2 + c) * u + lap * u
+    dv = w * u + b * lap * u
+    drho = alpha * c * a**2 / 2 * (2 * np.cos(2 * k) - 2) * np.cos(2 * k * x)
+    yield [u, zero, c + zero], [du, dv, drho]
+    # psi = 0, rho = c + d cos(k x): pure diffusion of the mass
+    d = 0.3
+    yield [zero, zero, c + d * mode], [zero, zero, beta * lap * d * mode]
+
+
+@pytest.mark.parametrize("case", range(3))
+def test_rates_of_hand_computed_states(case):
+    """Both the NumPy rate and the compiled kernel give the rates worked out by hand."""
+    fields, rates = list(hand_states())[case]
+    grid = pde.CartesianGrid([[0, 12], [0, 4]], [12, 4], periodic=True)
+    state = pde.FieldCollection([pde.ScalarField(grid, f) for f in fields])
+    expected = np.array(rates)
+    eq = OrderParameterPDE(**PARAMS)
+    np.testing.assert_allclose(
+        eq.evolution_rate(state).data, expected, rtol=1e-12, atol=1e-13
+    )
+    out = np.empty_like(state.data)
+    evolution_rate_compiled(state.data, out, 1.0, *PARAMS.values())
+    np.testing.assert_allclose(out, expected, rtol=1e-12, atol=1e-13)
+
+
 def test_py_pde_numba_backend_uses_the_kernel(rng):
     """py-pde's compiled right-hand side equals the NumPy one (py-pde's convention)."""
     grid = pde.CartesianGrid([[0, 8], [0, 8]], 8, periodic=True)
