@@ -24,7 +24,7 @@ def test_gaussian_bump_has_its_height_and_wraps(grid):
     assert edge.data[0, 0] == pytest.approx(edge.data[-1, -1])
 
 
-def test_cut_patch_keeps_the_pattern_inside_and_recentres(grid, rng):
+def test_cut_patch_keeps_the_pattern_inside_and_recentres(grid):
     """Inside the window the pattern survives; outside the background; centred."""
     x, y = grid.cell_coords[..., 0], grid.cell_coords[..., 1]
     pattern = pde.ScalarField(

@@ -7,7 +7,6 @@ import runpy
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -185,9 +184,6 @@ def test_other_data_shapes_are_refused_in_append_mode(tmp_path, fields):
     assert len(pde.FileStorage(path, write_mode="read_only")) == 1
 
 
-RECIPE = Path(__file__).parents[2] / "examples" / "restart" / "continue_killed_run.py"
-
-
 def stored_frames(path):
     """The number of frames in a (possibly growing) file, 0 if there is none."""
     if not path.exists():
@@ -196,35 +192,72 @@ def stored_frames(path):
         return len(stored)
 
 
+RECIPE = Path(__file__).parents[2] / "examples" / "restart" / "continue_killed_run.py"
+
+KILLER = """
+import os, runpy, signal, sys
+
+count, when, recipe = int(sys.argv[1]), sys.argv[2], sys.argv[3]
+replace, calls = os.replace, []
+
+
+def replace_then_die(src, dst):
+    hit = os.path.basename(dst) == "run.h5" and len(calls) == count - 1
+    if os.path.basename(dst) == "run.h5":
+        calls.append(dst)
+    if hit and when == "before":  # the new frame is written, not yet in place
+        os.kill(os.getpid(), signal.SIGKILL)
+    replace(src, dst)
+    if hit and when == "after":
+        os.kill(os.getpid(), signal.SIGKILL)
+
+
+os.replace = replace_then_die
+runpy.run_path(recipe, run_name="__main__")
+"""
+"""str: runs the recipe and kills it with SIGKILL at the `count`-th renaming onto
+run.h5, before or after it: the first renaming puts the file without frames in place,
+each later one a file with one more frame."""
+
+
+def run_recipe(folder, monkeypatch):
+    """Run the README's recipe in `folder`, in this process."""
+    monkeypatch.chdir(folder)
+    runpy.run_path(str(RECIPE), run_name="__main__")
+
+
+@pytest.fixture(scope="module")
+def unbroken_recipe(tmp_path_factory):
+    """The recipe's frames, run once without a kill."""
+    folder = tmp_path_factory.mktemp("unbroken")
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        run_recipe(folder, monkeypatch)
+    with pde.FileStorage(folder / "run.h5", write_mode="read_only") as stored:
+        return stored.times[:], stored.data[:]
+
+
 @pytest.mark.slow
-def test_restart_recipe_continues_a_killed_process(tmp_path, monkeypatch):
-    """The README's recipe, killed with SIGKILL mid-run, ends as an unbroken run."""
-    killed, unbroken = tmp_path / "killed", tmp_path / "unbroken"
-    killed.mkdir()
-    unbroken.mkdir()
+@pytest.mark.parametrize("when", ["after", "before"])
+def test_restart_recipe_continues_a_killed_process(
+    tmp_path, monkeypatch, unbroken_recipe, when
+):
+    """The README's recipe, killed with SIGKILL as its third frame lands or as its
+    fourth is about to, holds three whole frames and continues to the unbroken run."""
+    count = 4 if when == "after" else 5  # the file, then frames t = 0, 25, 50 (, 75)
     env = os.environ | {"MPLBACKEND": "agg"}
-    process = subprocess.Popen(
-        [sys.executable, str(RECIPE)],
-        cwd=killed,
+    killed = subprocess.run(
+        [sys.executable, "-c", KILLER, str(count), when, str(RECIPE)],
+        cwd=tmp_path,
         env=env,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
+        capture_output=True,
+        timeout=600,
     )
-    deadline = time.monotonic() + 120
-    while stored_frames(killed / "run.h5") < 3:  # kill it while it runs
-        assert process.poll() is None, "the run ended before it could be killed"
-        assert time.monotonic() < deadline
-        time.sleep(0.01)
-    os.kill(process.pid, signal.SIGKILL)
-    process.wait()
-    frames_at_kill = stored_frames(killed / "run.h5")  # the file opens after the kill
-    for folder in (killed, unbroken):  # continue the killed run; run another unbroken
-        monkeypatch.chdir(folder)
-        runpy.run_path(str(RECIPE), run_name="__main__")
-    with (
-        pde.FileStorage(killed / "run.h5", write_mode="read_only") as resumed,
-        pde.FileStorage(unbroken / "run.h5", write_mode="read_only") as reference,
-    ):
-        assert 3 <= frames_at_kill < len(reference) == 41
-        np.testing.assert_array_equal(resumed.times[:], reference.times[:])
-        np.testing.assert_array_equal(resumed.data[:], reference.data[:])
+    assert killed.returncode == -signal.SIGKILL, killed.stderr.decode()
+    with pde.FileStorage(tmp_path / "run.h5", write_mode="read_only") as stored:
+        np.testing.assert_array_equal(stored.times[:], [0, 25, 50])
+    run_recipe(tmp_path, monkeypatch)  # continue the killed run
+    times, data = unbroken_recipe
+    assert len(times) == 41
+    with pde.FileStorage(tmp_path / "run.h5", write_mode="read_only") as resumed:
+        np.testing.assert_array_equal(resumed.times[:], times)
+        np.testing.assert_array_equal(resumed.data[:], data)

@@ -141,7 +141,7 @@ def test_resume_of_a_finished_run_changes_nothing(reference, capsys):
     assert {p: p.stat().st_mtime_ns for p in reference.rglob("*")} == before
 
 
-def test_overwrite_replaces_every_file_of_the_earlier_run(tmp_path, reference):
+def test_overwrite_replaces_every_file_of_the_earlier_run(tmp_path):
     """--overwrite removes what the earlier run wrote, e.g. its tracker series."""
     out = tmp_path / "hex"
     run(out, "--steps", "4")

@@ -106,7 +106,7 @@ def test_mass_tracker_records_the_coupled_map_without_stopping(rng):
     assert "Mass is not conserved" in info["controller"]["stop_reason"]
 
 
-def test_mobility_has_no_meaning_for_the_other_models(rng, amplitude_state):
+def test_mobility_has_no_meaning_for_the_other_models(amplitude_state):
     """The Case-2 fraction exists only for the Ko-Jeong-Moon map."""
     grid = pde.CartesianGrid([[0, 16], [0, 16]], 16, periodic=True)
     with pytest.raises(ValueError, match="no meaning for CoupledMapPDE"):

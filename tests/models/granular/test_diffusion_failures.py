@@ -124,7 +124,7 @@ def test_maxerror_below_float32_round_off_is_refused(rng):
     assert out.dtype == np.float64
 
 
-def test_non_converged_iteration_stops_the_run_with_step_and_cause(rng):
+def test_non_converged_iteration_stops_the_run_with_step_and_cause():
     """py-pde's ConvergenceError becomes an error naming method, step and cause."""
     grid = pde.CartesianGrid([[0, 16], [0, 16]], 16, periodic=True)
     state = pdegran.initial_state(grid, seed=1)
