@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pde
 import pytest
+from scipy import fft
 
 import pdegran
 from pdegran.models.base import MapStepError
@@ -114,14 +115,19 @@ def test_maxerror_below_float32_round_off_is_refused(rng):
         pdegran.diffuse(
             density, diffusion=3.65, method="implicit", steps=64, options=options
         )
+    double = density.astype(np.float64)
     out = pdegran.diffuse(
-        density.astype(float),
-        diffusion=3.65,
-        method="implicit",
-        steps=64,
-        options=options,
-    )  # fine in float64
+        double, diffusion=3.65, method="implicit", steps=64, options=options
+    )  # fine in float64, and it reaches the tight maxerror
     assert out.dtype == np.float64
+    # 64 implicit Euler substeps divide each mode by (1 - D t_d / 64 lambda(k))^64,
+    # lambda the 5-point symbol; float32 could not come within 1e-7 of it near 10
+    # (its spacing there is 9.5e-7), and maxerror = 1e-6 does not either (7e-7)
+    ky = 2 * np.pi * fft.fftfreq(8)[:, None]
+    kx = 2 * np.pi * fft.rfftfreq(8)[None, :]
+    symbol = -4 * (np.sin(ky / 2) ** 2 + np.sin(kx / 2) ** 2)
+    exact = fft.irfft2(fft.rfft2(double) / (1 - 3.65 / 64 * symbol) ** 64, s=(8, 8))
+    np.testing.assert_allclose(out, exact, rtol=0, atol=1e-7)
 
 
 def test_non_converged_iteration_stops_the_run_with_step_and_cause():

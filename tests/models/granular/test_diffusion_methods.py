@@ -149,21 +149,31 @@ def test_time_steppers_converge_at_their_order(rng, method, steps, options, orde
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
 @pytest.mark.parametrize("method", sorted(SETTINGS))
 def test_every_method_conserves_mass_and_keeps_dtype(rng, method, dtype):
-    """Mass is kept to round-off (also by the iterations, whatever maxerror)."""
+    """Mass is kept to round-off (also by the iterations, whatever maxerror); float32
+    densities are computed in float32, not in float64 and rounded at the end."""
     density = rng.uniform(0, 20, (8, 8)).astype(dtype)
     settings = SETTINGS[method]
-    out = pdegran.diffuse(
-        density,
-        diffusion=1,
-        method=method,
-        steps=settings.get("steps"),
-        options=settings.get("options"),
-    )
+
+    def diffuse(values):
+        return pdegran.diffuse(
+            values,
+            diffusion=1,
+            method=method,
+            steps=settings.get("steps"),
+            options=settings.get("options"),
+        )
+
+    out = diffuse(density)
     assert out.dtype == dtype
     rtol = 1e-14 if dtype == np.float64 else 1e-6
     total = density.sum(dtype=np.float64)
     assert out.sum(dtype=np.float64) == pytest.approx(total, rel=rtol)
     assert out.std() < density.std()  # and it smooths
+    if dtype == np.float32:
+        double = diffuse(density.astype(np.float64))  # the same values in float64
+        # rounding a float64 result would give double.astype(float32) everywhere
+        assert np.mean(out != double.astype(np.float32)) > 0.05
+        np.testing.assert_allclose(out, double, rtol=0, atol=20 * 2.0**-24 * 20)
 
 
 def test_explicit_euler_at_its_bound_keeps_the_checkerboard():

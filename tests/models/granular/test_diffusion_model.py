@@ -88,10 +88,14 @@ def test_stages_are_built_once_and_shared(state):
     np.testing.assert_array_equal(again.data, first.data)
 
 
-def test_float32_state_stays_float32_through_the_second_stage(state):
-    """py-pde's solvers keep a float32 state float32."""
-    data = state.data.astype(np.float32)
-    single = pde.ScalarField(state.grid, data, dtype=np.float32)
+def test_float32_state_runs_the_second_stage_in_float32(state):
+    """py-pde's solvers compute a float32 state in float32, not float64 rounded.
+
+    The field py-pde steps is float32, and against the float64 run of the same values
+    the result is off by float32 round-off at most sites, where a float64 computation
+    rounded at the end would equal the float64 result rounded to float32.
+    """
+    values = state.data.astype(np.float32)
     eq = pdegran.GranularPDE(
         alpha=3,
         epsilon=-3,
@@ -100,6 +104,15 @@ def test_float32_state_stays_float32_through_the_second_stage(state):
         diffusion_steps=12,
         diffusion_options=NUMPY,
     )
-    diffuse = eq.make_stages(single)[0][1]
-    diffuse(data)
-    assert data.dtype == np.float32
+    results = {}
+    for dtype in (np.float32, np.float64):
+        field = pde.ScalarField(state.grid, values, dtype=dtype)
+        diffuse = eq.make_stages(field)[0][1]
+        data = field.data.copy()
+        diffuse(data)
+        assert data.dtype == dtype
+        assert diffuse.method._field.data.dtype == dtype  # the field py-pde steps
+        results[dtype] = data
+    single, double = results[np.float32], results[np.float64]
+    assert np.mean(single != double.astype(np.float32)) > 0.05
+    np.testing.assert_allclose(single, double, rtol=20 * 2.0**-24)
