@@ -10,9 +10,11 @@ compare one numba thread with two skip where numba has one thread (e.g. under
 from __future__ import annotations
 
 import os
+from types import SimpleNamespace
 
 import matplotlib as mpl
 import numpy as np
+import pde
 import pytest
 
 mpl.use("Agg")
@@ -64,3 +66,34 @@ def two_threads() -> int:
             pytest.fail(reason)
         pytest.skip(reason)
     return 2
+
+
+@pytest.fixture(scope="session")
+def swift_hohenberg_stripes() -> SimpleNamespace:
+    """Swift-Hohenberg stripes, run once for the analysis and the tracker tests.
+
+    py-pde's SwiftHohenbergPDE (rate 0.3, kc2 = 1, no quadratic term) from noise of
+    0.1 on a 48^2 grid whose box holds 8 wavelengths 2 pi along x, to t = 100 with
+    adaptive explicit Euler on the numpy backend, with a PatternTracker and a
+    PhaseSnapshotTracker every 50. Returns the final state (`final`) and the trackers
+    (`pattern`, `phases`).
+    """
+    from pdegran.trackers import PatternTracker, PhaseSnapshotTracker
+
+    lengths = [16 * np.pi, 28 * np.pi / np.sqrt(3)]
+    grid = pde.CartesianGrid([[0, length] for length in lengths], 48, periodic=True)
+    state = pde.ScalarField.random_normal(grid, std=0.1, rng=np.random.default_rng(1))
+    eq = pde.SwiftHohenbergPDE(rate=0.3, kc2=1, delta=0)
+    pattern = PatternTracker(interrupts=50)
+    phases = PhaseSnapshotTracker(interrupts=50)
+    with np.errstate(all="raise", under="ignore"):
+        final = eq.solve(
+            state,
+            t_range=100,
+            dt=0.05,
+            solver="euler",
+            adaptive=True,
+            backend="numpy",
+            tracker=[pattern, phases],
+        )
+    return SimpleNamespace(final=final, pattern=pattern, phases=phases)

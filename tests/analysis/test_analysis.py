@@ -266,18 +266,22 @@ def _swift_hohenberg(delta, rate, t_range, seed):
     )
 
 
-@pytest.mark.parametrize(
-    ("delta", "rate", "t_range", "kind"),
-    [(0.0, 0.3, 100, "stripes"), (1.0, 0.1, 200, "hexagons")],
-)
-def test_swift_hohenberg(delta, rate, t_range, kind, rng):
-    """Swift-Hohenberg gives stripes without and hexagons with a quadratic term."""
-    seed = int(rng.integers(2**31))
-    result = classify(_swift_hohenberg(delta, rate, t_range, seed))
-    assert result.kind == kind
+def test_swift_hohenberg_stripes(swift_hohenberg_stripes):
+    """Swift-Hohenberg without a quadratic term gives stripes of wavelength 2 pi (the
+    run of conftest.py, shared with the tracker tests)."""
+    result = classify(swift_hohenberg_stripes.final)
+    assert result.kind == "stripes"
     assert result.wavelength == pytest.approx(2 * np.pi, rel=0.05)
-    if kind == "hexagons":
-        assert result.phase == "peaks"  # delta > 0 favours up-hexagons
+
+
+@pytest.mark.slow  # 4000 explicit steps on the numpy backend
+def test_swift_hohenberg_hexagons(rng):
+    """Swift-Hohenberg with a quadratic term gives up-hexagons of wavelength 2 pi."""
+    seed = int(rng.integers(2**31))
+    result = classify(_swift_hohenberg(1.0, 0.1, 200, seed))
+    assert result.kind == "hexagons"
+    assert result.wavelength == pytest.approx(2 * np.pi, rel=0.05)
+    assert result.phase == "peaks"  # delta > 0 favours up-hexagons
 
 
 def _granular(t_range, seed=0, **kwargs):

@@ -233,13 +233,15 @@ def test_same_seed_same_result_whatever_the_threads(state, two_threads):
     np.testing.assert_array_equal(serial.data, parallel.data)
 
 
-def test_mass_conserved_over_ten_thousand_steps():
-    """Relative mass drift stays at round-off (<= 1e-12) over 10^4 steps."""
+@pytest.mark.parametrize("steps", [1000, pytest.param(10_000, marks=pytest.mark.slow)])
+def test_mass_conserved_over_many_steps(steps):
+    """Relative mass drift stays at round-off (<= 1e-12) over 10^3 and 10^4 steps
+    (the pattern forms within 100 steps; the long run shows no slow drift)."""
     grid = pde.CartesianGrid([[0, 24], [0, 24]], 24, periodic=True)
     state = pdegran.initial_state(grid, seed=5)
     eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=3, diffusion=1.0)
     storage = pde.MemoryStorage()
-    eq.solve(state, t_range=10_000, tracker=storage.tracker(1000))
+    eq.solve(state, t_range=steps, tracker=storage.tracker(steps // 10))
     mass0 = state.data.sum()
     drift = max(abs(frame.data.sum() - mass0) / mass0 for frame in storage)
     assert drift <= 1e-12
@@ -248,6 +250,7 @@ def test_mass_conserved_over_ten_thousand_steps():
         assert frame.data.min() >= -1e-12 * frame.data.max()
 
 
+@pytest.mark.slow  # compiles a kernel for its own slope function: 20-40 s
 def test_non_finite_state_stops_with_step(state):
     """A slope function that fails for some differences stops the run clearly."""
 

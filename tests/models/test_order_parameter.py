@@ -224,15 +224,15 @@ def test_dt_limit_approaches_the_fine_grid_estimate():
 
 
 def test_mass_of_rho_is_conserved_and_stays_positive(rng):
-    """Developed pattern, numba backend: the mass drifts by round-off only."""
+    """Developed pattern, the compiled rate (py-pde's numba backend calls it, see
+    test_py_pde_numba_backend_uses_the_kernel): the mass drifts by round-off only."""
     grid = pde.CartesianGrid([[0, 4 * np.pi]] * 2, 24, periodic=True)
     eq = OrderParameterPDE(gamma=2.9, omega=3.0, alpha=0.5, beta=0.1)
     state = OrderParameterPDE.make_state(grid, rho0=0.5, noise=0.3, rng=rng)
-    storage = pde.MemoryStorage()
     dt = 0.9 * eq.stable_dt(grid, 0.5)
-    eq.solve(
-        state, 100, dt=dt, solver="euler", backend="numba", tracker=storage.tracker(10)
-    )
+    storage = [state]
+    for _ in range(10):
+        storage.append(euler(eq, storage[-1], 10, dt))
     mass0 = state[2].integral
     drift = max(abs(frame[2].integral - mass0) / mass0 for frame in storage)
     assert drift < 1e-13

@@ -112,7 +112,14 @@ def test_mass_tracker_records_drift(small_state, tmp_path):
 
 def test_mass_tracker_stops_a_leaking_run(small_state):
     """A process that loses mass is stopped with the drift in the message."""
-    eq = pde.PDE({"c": "-0.01 * c"})  # decays: mass is lost
+
+    class Leak(pde.PDEBase):
+        """dc/dt = -0.01 c, without py-pde's parsing of an expression (20 s)."""
+
+        def evolution_rate(self, state, t=0):
+            return -0.01 * state
+
+    eq = Leak()  # decays: mass is lost
     tracker = MassTracker(interrupts=0.5, rtol=1e-3)
     _, info = eq.solve(
         small_state,
@@ -193,23 +200,12 @@ def test_mobility_tracker_without_model_explains(small_state):
         pde.DiffusionPDE().solve(small_state, t_range=1, dt=0.1, tracker="mobility")
 
 
-def test_trackers_work_with_py_pde_solvers_on_swift_hohenberg():
-    """Under py-pde's own solver the pattern and phase trackers work."""
-    lengths = [16 * np.pi, 28 * np.pi / np.sqrt(3)]  # 8 wavelengths 2 pi along x
-    grid = pde.CartesianGrid([[0, length] for length in lengths], 48, periodic=True)
-    state = pde.ScalarField.random_normal(grid, std=0.1, rng=np.random.default_rng(1))
-    eq = pde.SwiftHohenbergPDE(rate=0.3, kc2=1, delta=0)
-    pattern = PatternTracker(interrupts=50)
-    phases = PhaseSnapshotTracker(interrupts=50)
-    eq.solve(
-        state,
-        t_range=100,
-        dt=0.05,
-        solver="euler",
-        adaptive=True,
-        backend="numpy",
-        tracker=[pattern, phases],
-    )
+def test_trackers_work_with_py_pde_solvers_on_swift_hohenberg(
+    swift_hohenberg_stripes,
+):
+    """Under py-pde's own solver the pattern and phase trackers work (the run of
+    conftest.py: Swift-Hohenberg stripes, trackers every 50 up to t = 100)."""
+    pattern, phases = swift_hohenberg_stripes.pattern, swift_hohenberg_stripes.phases
     assert pattern.kinds[0] != "stripes"
     assert pattern.kinds[-1] == "stripes"
     # continuous time: each interrupt files the state's phases at that time, and a

@@ -77,7 +77,7 @@ def test_parameters_are_json_native():
         ({"conditions": []}, "must not be empty"),
         ({"alpha": 1}, "Give alpha and epsilon"),
         ({"alpha": 1, "epsilon": 0, "conditions": []}, "not both"),
-        ({"conditions": [(1, 0)]}, "sequence of pdegran.Condition"),
+        ({"conditions": [(1, 0)]}, r"sequence of pdegran\.\w*Condition"),
     ],
 )
 def test_bad_model_parameters(kwargs, match):
