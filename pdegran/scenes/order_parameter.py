@@ -18,47 +18,16 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
-import numpy as np
 from pde import FieldCollection
 
 from ..models.order_parameter import FIELD_LABELS, OrderParameterPDE
 from ..trackers import MassTracker
-from .base import SceneBase, register_scene
+from .base import SceneBase
+from .initial import AmplitudeBump, NoisyAmplitude
+from .registry import register_scene
 
 SCHEMES = {"euler": "euler", "explicit": "euler", "runge-kutta": "runge-kutta"}
 """dict: the py-pde solvers a scene may use, with the scheme of their dt limit"""
-
-
-@dataclass(frozen=True)
-class NoisyAmplitude:
-    """A flat layer of mass rho0 with Gaussian noise in Re psi and Im psi."""
-
-    noise: float = 1e-2
-    """float: standard deviation of Re psi and Im psi"""
-
-    def make(self, grid, seed: int, *, rho0: float) -> FieldCollection:
-        """The state (Re psi, Im psi, rho) on `grid` for this seed."""
-        return OrderParameterPDE.make_state(
-            grid, rho0=rho0, noise=self.noise, seed=seed
-        )
-
-
-@dataclass(frozen=True)
-class AmplitudeBump:
-    """A Gaussian bump of Re psi in the middle of a flat layer of mass rho0."""
-
-    amplitude: float
-    """float: height of the bump of Re psi"""
-    width: float
-    """float: standard deviation of the Gaussian, in length units"""
-
-    def make(self, grid, seed: int, *, rho0: float) -> FieldCollection:
-        """The state (Re psi, Im psi, rho) on `grid` (the seed is not used)."""
-        state = OrderParameterPDE.make_state(grid, rho0=rho0, noise=0.0)
-        middle = np.array([(low + high) / 2 for low, high in grid.axes_bounds])
-        r2 = ((grid.cell_coords - middle) ** 2).sum(axis=-1)
-        state[0].data[...] = self.amplitude * np.exp(-r2 / (2 * self.width**2))
-        return state
 
 
 @dataclass(frozen=True)
@@ -105,6 +74,7 @@ class OrderParameterScene(SceneBase):
         "dt": {"minimum": 0.0, "strict": True},
     }
     discrete_time: ClassVar[bool] = False
+    model_title: ClassVar[str] = "order-parameter model"
 
     def make_equation(self) -> OrderParameterPDE:
         """The model of the scene."""
@@ -159,6 +129,7 @@ register_scene(
     OrderParameterScene(
         name="ta-stripes",
         figure="TA97",
+        shows="standing rolls 5 % above threshold",
         description=(
             "standing rolls (stripes of Re psi) 5 % above threshold (omega 3, rho0 "
             "0.5, kappa = alpha rho0 / beta = 0.5); 36^2 at dx pi/3 holds six "
@@ -179,6 +150,7 @@ register_scene(
     OrderParameterScene(
         name="ta-squares",
         figure="TA97",
+        shows="squares 2 % above threshold at kappa 1.2",
         description=(
             "squares 2 % above threshold at kappa 1.2 (omega 3, rho0 0.5) from noise "
             "on 36^2, by t = 500; seeds 0, 2 and 3 give squares, 1 and 4 mixed states "
@@ -200,6 +172,7 @@ register_scene(
     OrderParameterScene(
         name="ta-oscillon",
         figure="TA97",
+        shows="a stationary oscillon 8 % below threshold",
         description=(
             "a stationary oscillon 8 % below threshold (omega 2, rho0 1, kappa 5: "
             "subcritical) grown from a bump of Re psi; the grains leave it and rho "

@@ -69,7 +69,10 @@ def test_admissible_substeps_are_accepted(method, steps, options):
     [
         ({"method": "euler", "options": {"maxerror": 1}}, "takes no option 'maxerror'"),
         ({"method": "spectral", "options": {"backend": "numpy"}}, "no option"),
-        ({"method": "implicit", "options": {"maxiter": 0}}, "maxiter must be a whole"),
+        (
+            {"method": "implicit", "options": {"maxiter": 0}},
+            "maxiter must be an integer >= 1",
+        ),
         ({"method": "implicit", "options": {"maxerror": -1}}, "maxerror must be > 0"),
         (
             {"method": "crank-nicolson", "options": {"explicit_fraction": 1}},
@@ -80,9 +83,9 @@ def test_admissible_substeps_are_accepted(method, steps, options):
         ({"method": "scipy", "options": {"method": "LSODA"}}, "dense Jacobian"),
         ({"method": "scipy", "options": {"method": "Euler"}}, "method must be one of"),
         ({"method": "heat"}, "diffusion_method must be one of"),
-        ({"method": "euler", "steps": 0}, "diffusion_steps must be a whole number"),
-        ({"method": "euler", "steps": 2.5}, "diffusion_steps must be a whole number"),
-        ({"method": "euler", "steps": True}, "diffusion_steps must be a whole number"),
+        ({"method": "euler", "steps": 0}, "diffusion_steps must be an integer >= 1"),
+        ({"method": "euler", "steps": 2.5}, "diffusion_steps must be an integer >= 1"),
+        ({"method": "euler", "steps": True}, "diffusion_steps must be an integer >= 1"),
     ],
 )
 def test_bad_options_are_refused(rng, kwargs, match):
@@ -103,7 +106,7 @@ def test_sizes_beyond_the_feasible_are_refused():
 
 def test_other_data_types_are_refused():
     """The stage keeps float64 or float32 and refuses the rest."""
-    with pytest.raises(ValueError, match="float64 or float32 densities, not float16"):
+    with pytest.raises(ValueError, match="must be float64 or float32, not float16"):
         DiffusionStage((8, 8), 1.0, 1.0, dtype=np.float16)
 
 
@@ -189,5 +192,5 @@ def test_model_refuses_options_no_method_takes():
         pdegran.GranularPDE(alpha=3, epsilon=-3, diffusion_options={"maxerror": 1e-8})
     with pytest.raises(ValueError, match="diffusion_method must be one of"):
         pdegran.Condition(alpha=3, epsilon=-3, diffusion_method="fft")
-    with pytest.raises(ValueError, match="diffusion_steps must be a whole number"):
+    with pytest.raises(ValueError, match="diffusion_steps must be an integer >= 1"):
         pdegran.GranularPDE(alpha=3, epsilon=-3, diffusion_steps=-2)
