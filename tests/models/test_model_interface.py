@@ -126,6 +126,19 @@ def test_continuum_onsets_match_closed_forms():
     assert granular.wavenumber == pytest.approx(k[threshold.argmin()], abs=1e-5)
 
 
+def test_granular_onset_on_finer_grids_approaches_the_continuum_at_second_order():
+    """On the area disc the grid's onset nears the plane's as dx^2: within 0.4 % at
+    dx = 0.5, four times closer than at dx = 1 (1.3 %)."""
+    eq = pdegran.GranularPDE(alpha=3, epsilon=0, disc="area")
+    plane = eq.flat_onset().value
+    errors = [
+        abs(eq.flat_onset(grid(n, 128 / n)).value / plane - 1) for n in (128, 256)
+    ]
+    assert errors[1] < 4e-3
+    assert errors[0] / errors[1] == pytest.approx(4, rel=0.2)
+
+
+@pytest.mark.slow  # 2.4e8 cosines: 1800 offsets on 512 x 257 wave vectors
 def test_granular_onset_on_fine_grids_approaches_the_continuum():
     """On the area disc at dx = 0.25 the grid's onset is within 0.2 % of the plane's."""
     fine = pde.CartesianGrid([[0, 128], [0, 128]], 512, periodic=True)
