@@ -20,6 +20,7 @@ from tqdm.auto import tqdm
 
 from .point import ramp_point
 from .store import SweepStore
+from .tasks import run_task
 from .transitions import Transition
 
 if TYPE_CHECKING:
@@ -30,10 +31,12 @@ if TYPE_CHECKING:
 _logger = logging.getLogger(__name__)
 
 WORKER_ENV = {"NUMBA_NUM_THREADS": "1"}
-"""dict: environment of the workers of :func:`local_cluster`. Parallelism is across
-points, so each worker runs numba single-threaded; the variable is set before the
-worker process starts, so numba never starts more threads (Dask already sets
-OMP_NUM_THREADS, MKL_NUM_THREADS and OPENBLAS_NUM_THREADS to 1)."""
+"""dict: environment of the workers of :func:`local_cluster` (Dask already sets
+OMP_NUM_THREADS, MKL_NUM_THREADS and OPENBLAS_NUM_THREADS to 1). It keeps numba's
+thread pool at one thread where numba is imported after Dask applies it; a worker
+that imported numba before (a spawned worker imports the parent's main module) still
+runs every point on one thread, since each point runs through
+:func:`~pdegran.sweeps.tasks.run_task`."""
 
 
 def default_workers() -> int:
@@ -235,6 +238,7 @@ def _submit(
         for j in chain.alpha_indices:
             key = f"pdegran-sweep-{token}-{chain.direction}-e{chain.eps_index}-a{j}"
             previous = client.submit(
+                run_task,
                 ramp_point,
                 settings,
                 epsilon,

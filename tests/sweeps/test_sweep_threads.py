@@ -1,0 +1,93 @@
+"""Every task runs numba on one thread, whatever the worker's numba pool holds."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pytest
+
+from pdegran.sweeps.tasks import run_task
+
+
+def _threads() -> int:
+    """numba's thread count in the thread that runs the task."""
+    import numba
+
+    return numba.get_num_threads()
+
+
+@pytest.fixture(scope="module")
+def wide_client():
+    """One worker process with two threads and a numba pool of three threads (as a
+    worker gets that imported numba before Dask applied its environment)."""
+    from distributed import Client, LocalCluster
+
+    with (
+        LocalCluster(
+            n_workers=1,
+            threads_per_worker=2,
+            processes=True,
+            dashboard_address=":0",
+            env={"NUMBA_NUM_THREADS": "3"},
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        yield client
+
+
+def test_plain_task_sees_the_whole_pool(wide_client):
+    """Without run_task, a task may use all three threads of the pool."""
+    assert wide_client.submit(_threads, pure=False).result() == 3
+
+
+def test_run_task_limits_numba_to_one_thread(wide_client):
+    """Through run_task, every worker thread runs numba single-threaded."""
+    futures = [wide_client.submit(run_task, _threads, pure=False) for _ in range(8)]
+    assert [f.result() for f in futures] == [1] * 8
+    two = wide_client.submit(run_task, _threads, threads=2, pure=False)
+    assert two.result() == 2
+    assert wide_client.submit(run_task, _threads, threads=9, pure=False).result() == 3
+
+
+PARENT = """
+import numba  # imported by the main module, as the pdegran command does
+from distributed import Client, LocalCluster
+
+from pdegran.sweeps.tasks import run_task
+
+
+def probe():
+    before = numba.get_num_threads()
+    numba.njit(lambda x: x + 1)(1)  # numba rereads its environment when compiling
+    return before, numba.get_num_threads()
+
+
+if __name__ == "__main__":
+    env = {"NUMBA_NUM_THREADS": "1"}
+    with (
+        LocalCluster(n_workers=1, processes=True, dashboard_address=":0", env=env)
+        as cluster,
+        Client(cluster) as client,
+    ):
+        print(client.submit(run_task, probe).result())
+"""
+
+
+def test_worker_that_imported_numba_early_runs_one_thread(tmp_path):
+    """A worker whose main module imported numba before Dask set its environment
+    (the ``pdegran`` command's workers) runs tasks on one thread and compiles."""
+    script = tmp_path / "parent.py"
+    script.write_text(PARENT)
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_NUM_THREADS"}
+    done = subprocess.run(
+        [sys.executable, str(script)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.strip().splitlines()[-1] == "(1, 1)"
