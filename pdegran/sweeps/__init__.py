@@ -8,7 +8,10 @@ module                    what it holds
 ``transitions``           :func:`find_transitions` on point records
 ``store``                 the output directory (atomic files, resume, CSV tables)
 ``plot``                  :func:`phase_diagram` in the style of Fig. 4
-``sweep``                 :func:`run_sweep` on Dask, :func:`local_cluster`
+``sweep``                 :func:`run_sweep` on Dask
+``tasks``                 the resumable task store and driver of the sweeps and the
+                          studies (:class:`TaskStore`, :func:`drive`), the cluster
+                          (:func:`local_cluster`, :func:`connect`)
 ========================= ==============================================================
 
 The sweeps sit on the public API (:class:`~pdegran.GranularPDE`,
@@ -22,16 +25,33 @@ from .plot import phase_diagram
 from .point import ramp_point, run_point
 from .spec import SweepSpec, alpha_range, epsilon_range
 from .store import SweepDirectoryError, SweepStore
-from .sweep import SweepResult, local_cluster, run_sweep
+from .sweep import SweepResult, run_sweep
+from .tasks import (
+    Chain,
+    Task,
+    TaskResult,
+    TaskStore,
+    connect,
+    drive,
+    local_cluster,
+    run_task,
+    single,
+)
 from .transitions import Transition, find_transitions
 
 __all__ = [
+    "Chain",
     "SweepDirectoryError",
     "SweepResult",
     "SweepSpec",
     "SweepStore",
+    "Task",
+    "TaskResult",
+    "TaskStore",
     "Transition",
     "alpha_range",
+    "connect",
+    "drive",
     "epsilon_range",
     "find_transitions",
     "local_cluster",
@@ -39,4 +59,6 @@ __all__ = [
     "ramp_point",
     "run_point",
     "run_sweep",
+    "run_task",
+    "single",
 ]

@@ -9,9 +9,10 @@ Layout (the formats are part of the interface, see the README)::
     transitions.csv              onset, extinction and changes of kind
     phase_diagram.png            the figure
 
-Every file is written to a temporary name and renamed, so an interrupted sweep (even
-killed with SIGKILL) leaves only whole files; a point counts as finished once its
-record exists, and its state is written before it.
+The points are the tasks of a :class:`~pdegran.sweeps.tasks.TaskStore` in
+``points/`` (key ``up-e00-a0003``): every file is written to a temporary name and
+renamed, so an interrupted sweep (even killed with SIGKILL) leaves only whole files; a
+point counts as finished once its record exists, and its state is written before it.
 """
 
 from __future__ import annotations
@@ -22,10 +23,9 @@ import shutil
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 from ..core.io import csv_table, write_atomic
 from .point import DIRECTIONS, RECORD_FIELDS
+from .tasks import TaskStore
 from .transitions import Transition, find_transitions
 
 if TYPE_CHECKING:
@@ -43,6 +43,9 @@ class SweepDirectoryError(ValueError):
     """The output directory holds something the sweep must not overwrite."""
 
 
+def point_key(direction: str, eps_index: int, alpha_index: int) -> str:
+    """str: the key of a point in the store (``up-e00-a0003``)"""
+    return f"{direction}-e{eps_index:02d}-a{alpha_index:04d}"
 
 
 def _settings(spec: SweepSpec) -> dict[str, Any]:
@@ -61,6 +64,8 @@ class SweepStore:
         """
         self.path = Path(path)
         self.spec = spec
+        self.points = TaskStore(self.path / POINTS_DIR)
+        """:class:`~pdegran.sweeps.tasks.TaskStore`: the finished points"""
 
     # --- the directory as a whole ----------------------------------------------
     def holds_sweep(self) -> bool:
@@ -136,8 +141,7 @@ class SweepStore:
     # --- points ------------------------------------------------------------------
     def point_path(self, direction: str, eps_index: int, alpha_index: int) -> Path:
         """The record file of a point (its state has the suffix ``.npy``)."""
-        name = f"{direction}-e{eps_index:02d}-a{alpha_index:04d}.json"
-        return self.path / POINTS_DIR / name
+        return self.points.record_path(point_key(direction, eps_index, alpha_index))
 
     def write_point(
         self,
@@ -149,25 +153,22 @@ class SweepStore:
         keep_state: bool,
     ) -> None:
         """Write a finished point: its state (if `keep_state`), then its record."""
-        path = self.point_path(direction, eps_index, alpha_index)
-        if keep_state:
-            buffer = io.BytesIO()
-            np.save(buffer, np.asarray(result["state"]), allow_pickle=False)
-            write_atomic(path.with_suffix(".npy"), buffer.getvalue())
-        text = json.dumps(result["record"], indent=1, allow_nan=False)
-        write_atomic(path, text.encode())
+        state = result["state"] if keep_state else None
+        key = point_key(direction, eps_index, alpha_index)
+        self.points.write(key, result["record"], state)
 
     def read_point(
         self, direction: str, eps_index: int, alpha_index: int, *, state: bool = False
     ) -> dict[str, Any] | None:
         """A finished point (``{"record": ..., "state": ...}``), or None."""
-        path = self.point_path(direction, eps_index, alpha_index)
-        if not path.is_file():
+        key = point_key(direction, eps_index, alpha_index)
+        record = self.points.read(key)
+        if record is None:
             return None
-        result = {"record": json.loads(path.read_text()), "state": None}
-        if state:
-            result["state"] = np.load(path.with_suffix(".npy"), allow_pickle=False)
-        return result
+        return {
+            "record": record,
+            "state": self.points.read_array(key) if state else None,
+        }
 
     def records(self) -> list[dict[str, Any]]:
         """The records of all finished points, in table order: per epsilon, the up

@@ -4,11 +4,9 @@ from __future__ import annotations
 
 import csv
 import json
-import os
 import signal
 import subprocess
 import sys
-import time
 
 import pytest
 
@@ -96,7 +94,13 @@ def test_tiny_sweep_writes_every_file(finished):
     assert (finished / "phase_diagram.png").stat().st_size > 10_000
     patterned = [r for r in rows if r["kind"] != "flat"]
     assert patterned  # the range reaches the onset at eps = -2
-    assert all((finished / "points").glob("*.npy"))
+    top = max(float(r["alpha"]) for r in rows)
+    carried = [
+        r
+        for r in rows  # the states carried on: patterns, and each up ramp's top
+        if r["kind"] != "flat" or (r["direction"] == "up" and float(r["alpha"]) == top)
+    ]
+    assert len(list((finished / "points").glob("*.npy"))) == len(carried)
 
 
 def test_finished_sweep_resumed_simulates_nothing(finished, dask_client, capsys):
@@ -111,24 +115,41 @@ def test_finished_sweep_resumed_simulates_nothing(finished, dask_client, capsys)
         assert (finished / name).read_bytes() == text
 
 
+KILLER = """
+import os, pathlib, signal, sys
+from pdegran.cli import main
+
+count, replace, records = int(sys.argv[1]), os.replace, []
+
+
+def replace_then_die(src, dst):
+    replace(src, dst)
+    dst = pathlib.Path(dst)
+    if dst.parent.name == "points" and dst.suffix == ".json":
+        records.append(dst)
+        if len(records) == count:  # the count-th point is written: die
+            os.kill(os.getpid(), signal.SIGKILL)
+
+
+os.replace = replace_then_die
+sys.exit(main(sys.argv[2:]))
+"""
+
+
 def test_sigkilled_sweep_resumes_to_the_same_tables(finished, dask_client, tmp_path):
-    """Killed with SIGKILL mid-run, then resumed: byte-identical CSV files, and the
-    points finished before the kill are not recomputed."""
+    """Killed with SIGKILL just after its third point is written, then resumed:
+    byte-identical CSV files, and the points finished before the kill are not
+    recomputed."""
     out = tmp_path / "killed"
     address = dask_client.scheduler.address
     argv = ["sweep", *TINY, "--out", str(out), "--scheduler", address]
-    env = os.environ | {"NUMBA_NUM_THREADS": "1"}
-    process = subprocess.Popen([sys.executable, "-m", "pdegran", *argv], env=env)
-    total = len(list((finished / "points").glob("*.json")))
-    deadline = time.monotonic() + 120
-    while len(list(out.glob("points/*.json"))) < 2:
-        assert process.poll() is None, "the sweep ended before it was killed"
-        assert time.monotonic() < deadline
-        time.sleep(0.01)
-    process.send_signal(signal.SIGKILL)
-    process.wait()
+    killed = subprocess.run(
+        [sys.executable, "-c", KILLER, "3", *argv], capture_output=True, timeout=300
+    )
+    assert killed.returncode == -signal.SIGKILL, killed.stderr.decode()[-2000:]
     done = {p: p.stat().st_mtime_ns for p in out.glob("points/*.json")}
-    assert len(done) < total
+    assert len(done) == 3
+    assert len(done) < len(list((finished / "points").glob("*.json")))
     assert not (out / "points.csv").exists()
     assert _sweep(out, dask_client, "--resume") == 0
     for path, mtime in done.items():

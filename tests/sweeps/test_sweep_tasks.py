@@ -1,0 +1,178 @@
+"""The resumable task store and the driver of chains of tasks on Dask."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from pdegran.sweeps import SweepSpec, Task, TaskStore, drive, ramp_point, single
+
+TINY = SweepSpec(
+    epsilons=(-3.0, 3.0), alphas=(2.0, 3.0, 4.0), steps=20, size=16, radius=3.0
+)
+
+
+def ramp(spec: SweepSpec, i: int, seen: list):
+    """A chain: the up ramp of epsilon `i`, each point from the previous one."""
+    previous = None
+    for j, alpha in enumerate(spec.alphas):
+        previous = yield Task(
+            key=f"e{i}-a{j}",
+            function=ramp_point,
+            args=(spec.to_dict(), spec.epsilons[i], alpha, "up", previous),
+            array="state",
+            labels={"chain": i},
+        )
+        seen.append((previous.record, previous.array))
+
+
+def refuse():
+    """A client factory for runs that must submit nothing."""
+    pytest.fail("a finished task was submitted")
+
+
+def test_store_writes_array_then_record(tmp_path):
+    """A record marks a finished task; its array reads back; nan is refused."""
+    store = TaskStore(tmp_path / "tasks")
+    assert store.read("a") is None
+    assert not store.done("a")
+    store.write("b", {"x": 1.5}, np.arange(4.0))
+    store.write("a", {"x": None})
+    assert store.keys() == ["a", "b"]
+    assert store.records() == [{"x": None}, {"x": 1.5}]
+    np.testing.assert_array_equal(store.read_array("b"), np.arange(4.0))
+    assert store.read_array("a") is None
+    assert (tmp_path / "tasks" / "b.json").read_text() == '{\n "x": 1.5\n}'
+    with pytest.raises(ValueError, match="JSON compliant"):
+        store.write("c", {"x": float("nan")})
+    assert not store.done("c")
+    assert sorted(p.name for p in (tmp_path / "tasks").iterdir()) == [
+        "a.json",
+        "b.json",
+        "b.npy",
+    ]
+
+
+def test_chains_run_and_resume_without_submitting(tmp_path, dask_client):
+    """Each chain gets its results in order; run again, every task is read from the
+    store (nothing is submitted) and the chains get the same records and arrays."""
+    store = TaskStore(tmp_path)
+    first: list[list] = [[], []]
+    ran = drive([ramp(TINY, i, first[i]) for i in (0, 1)], store, dask_client)
+    assert ran == 6
+    assert [len(seen) for seen in first] == [3, 3]
+    assert [record["alpha"] for record, _ in first[0]] == [2.0, 3.0, 4.0]
+    assert all(record["chain"] == 0 for record, _ in first[0])
+    again: list[list] = [[], []]
+    assert drive([ramp(TINY, i, again[i]) for i in (0, 1)], store, refuse) == 0
+    for mine, theirs in zip(first, again, strict=True):
+        for (r1, a1), (r2, a2) in zip(mine, theirs, strict=True):
+            assert r1 == r2
+            np.testing.assert_array_equal(a1, a2)
+    assert len(store.keys()) == 6
+
+
+def test_chains_asking_for_one_task_share_its_run(tmp_path, dask_client):
+    """Two chains asking for the same key: one run, written with the first chain's
+    labels, each chain getting the record with its own."""
+    store = TaskStore(tmp_path)
+    got = []
+
+    def chain(label):
+        task = Task(
+            "same", ramp_point, (TINY.to_dict(), -3.0, 2.0, "up", None), labels=label
+        )
+        got.append((yield task).record["who"])
+
+    assert drive([chain({"who": 1}), chain({"who": 2})], store, dask_client) == 1
+    assert got == [1, 2]
+    assert store.read("same")["who"] == 1
+    assert drive([single(Task("same", ramp_point))], store, refuse) == 0
+
+
+def test_failing_task_raises_and_writes_nothing(tmp_path, dask_client):
+    """A task's error reaches the caller; the store holds no record of it."""
+    store = TaskStore(tmp_path)
+    task = Task("bad", ramp_point, (TINY.to_dict(), -3.0, 2.0, "sideways", None))
+    with pytest.raises(ValueError, match="direction must be"):
+        drive([single(task)], store, dask_client)
+    assert not store.done("bad")
+
+
+SCRIPT = """
+import os, pathlib, signal, sys
+
+from distributed import Client
+
+from pdegran.sweeps import SweepSpec, Task, TaskStore, drive, ramp_point
+
+out, kill_after = pathlib.Path(sys.argv[1]), int(sys.argv[2])
+replace, written = os.replace, []
+
+
+def replace_then_die(src, dst):
+    replace(src, dst)
+    if str(dst).endswith(".json"):
+        written.append(dst)
+        if len(written) == kill_after:
+            os.kill(os.getpid(), signal.SIGKILL)
+
+
+def ramp(spec, i):
+    previous = None
+    for j, alpha in enumerate(spec.alphas):
+        previous = yield Task(
+            key=f"e{i}-a{j}",
+            function=ramp_point,
+            args=(spec.to_dict(), spec.epsilons[i], alpha, "up", previous),
+            array="state",
+        )
+
+
+if __name__ == "__main__":
+    os.replace = replace_then_die
+    spec = SweepSpec.from_dict(%s)
+    with Client(processes=False, n_workers=1, threads_per_worker=2,
+                dashboard_address=":0") as client:
+        print(drive([ramp(spec, i) for i in (0, 1)], TaskStore(out), client))
+"""
+
+
+def _drive(tmp_path, out, kill_after: int) -> subprocess.CompletedProcess:
+    """Run the script's two chains into `out`, killed after `kill_after` records."""
+    script = tmp_path / "chains.py"
+    script.write_text(SCRIPT % repr(TINY.to_dict()))
+    return subprocess.run(
+        [sys.executable, str(script), str(out), str(kill_after)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+
+
+@pytest.mark.slow
+def test_killed_client_resumes_to_identical_files(tmp_path):
+    """A client killed with SIGKILL after its second record, then run again: it
+    computes only the four missing tasks, and every file is as in an unbroken run."""
+    unbroken = _drive(tmp_path, tmp_path / "unbroken", 0)
+    assert unbroken.returncode == 0, unbroken.stderr[-2000:]
+    assert unbroken.stdout.split()[-1] == "6"
+    out = tmp_path / "killed"
+    killed = _drive(tmp_path, out, 2)
+    assert killed.returncode == -signal.SIGKILL
+    before = {p.name: p.stat().st_mtime_ns for p in out.glob("*.json")}
+    assert len(before) == 2
+    resumed = _drive(tmp_path, out, 0)
+    assert resumed.returncode == 0, resumed.stderr[-2000:]
+    assert resumed.stdout.split()[-1] == "4"
+    for name, mtime in before.items():
+        assert (out / name).stat().st_mtime_ns == mtime
+    names = sorted(p.name for p in (tmp_path / "unbroken").iterdir())
+    assert sorted(p.name for p in out.iterdir()) == names
+    for name in names:
+        assert (out / name).read_bytes() == (tmp_path / "unbroken" / name).read_bytes()
