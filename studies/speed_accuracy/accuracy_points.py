@@ -1,10 +1,10 @@
-"""The measurements of ``speed_accuracy.py``: one function per point, run on Dask.
+"""The measurements of the speed-accuracy study: one function per point, run on Dask.
 
 Every point is a plain function of plain values (dicts, ints, strings), so that Dask
-workers import it from this module (the script puts ``benchmarks/`` on the workers'
-path). Models are kept per worker process (:func:`model`): py-pde's time steppers
-compile once per grid and substep count (10-25 s), and the points of one choice share
-that.
+workers import it from this module (``run.py`` imports it by name: the workers it
+starts inherit its path; workers started elsewhere need this folder on theirs).
+Models are kept per worker process (:func:`model`): py-pde's time steppers compile
+once per grid and substep count (10-25 s), and the points of one choice share that.
 
 The grids all cover the same periodic box [0, L)^2 with their points at ``i * dx``
 (py-pde's cells are centred there when the box is shifted by dx / 2), so a coarse

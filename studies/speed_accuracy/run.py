@@ -29,15 +29,18 @@ count on the finer ones (each count compiles for 10-25 s); the saturated pattern
 run the steppers only up to dx = 1; the onsets stop at dx = 0.5 (at dx = 0.25, 300
 steps cost 2 minutes per evaluated alpha).
 
-Every point is a Dask task on :func:`pdegran.sweeps.local_cluster`; its record
-(and, for the field, its final density) is written atomically into ``--out`` as it
-comes back, so an interrupted study continues where it stopped. Then it writes the
-CSV of every point, a summary CSV and the charts into ``--docs``.
+Every point is a task (``accuracy_points.py`` beside this script) run by
+:func:`pdegran.sweeps.drive` on :func:`pdegran.sweeps.local_cluster` and kept in
+its :class:`~pdegran.sweeps.TaskStore` in ``--out`` (the sweeps' store): its record
+(and, for the field, its final density) is written atomically as it comes back, so an
+interrupted study continues with ``--resume`` where it stopped. Then it writes the
+CSV of every point, a summary CSV and the charts into ``--docs`` (by default
+``results/`` beside this script).
 
 Run (about 40 minutes on two shared cores)::
 
-    NUMBA_NUM_THREADS=1 nice -n 10 python benchmarks/speed_accuracy.py \\
-        --out speed_accuracy_work --docs docs > speed_accuracy.log 2>&1 &
+    nice -n 10 python studies/speed_accuracy/run.py --out speed_accuracy_work \\
+        > speed_accuracy.log 2>&1 &
 
 ``--analyse`` only redraws from ``--out``; ``--sizes 64 128`` runs a small study
 (the largest size is the reference), ``--sizes 32`` every choice on one grid.
@@ -46,26 +49,24 @@ Run (about 40 minutes on two shared cores)::
 from __future__ import annotations
 
 import argparse
-import io
 import json
 import logging
 import math
 import statistics
-import sys
 import time
 from collections import defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import accuracy_points as sa
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-import _speed_accuracy as sa  # noqa: E402
+from pdegran.core.io import csv_table, write_atomic
+from pdegran.models.granular.diffusion import smallest_diffusion_steps
+from pdegran.sweeps import Chain, Task, TaskResult, TaskStore, connect, drive
 
-from pdegran.core.io import csv_table, write_atomic  # noqa: E402
-from pdegran.models.granular.diffusion import smallest_diffusion_steps  # noqa: E402
+HERE = Path(__file__).resolve().parent
 
 _logger = logging.getLogger("speed_accuracy")
 
@@ -238,59 +239,46 @@ def _factor(choice: sa.Choice, size: int) -> float:
 
 
 # --- running -----------------------------------------------------------------------
-def save(out: Path, point: Point, result: dict[str, Any]) -> None:
-    """A point's data (first) and record."""
-    if point.data and result.get("data") is not None:
-        buffer = io.BytesIO()
-        np.save(buffer, result["data"])
-        write_atomic(out / f"{point.key}.npy", buffer.getvalue())
-    record = json.dumps(result["record"], indent=1).encode()
-    write_atomic(out / f"{point.key}.json", record)
+def task(point: Point, results: dict[str, TaskResult]) -> Task:
+    """The task of a point, given the results of the points it waits for."""
+    return Task(
+        key=point.key,
+        function=point.function,
+        args=(*point.args, *(results[k] for k in point.after)),
+        array="data" if point.data else None,
+        priority=point.cost,
+    )
 
 
-def load(out: Path, key: str) -> dict[str, Any]:
-    return {"record": json.loads((out / f"{key}.json").read_text())}
+def chain(points: list[Point]) -> Chain:
+    """Points run one after the other, each given the results it waits for."""
+    results: dict[str, TaskResult] = {}
+    for point in points:
+        results[point.key] = yield task(point, results)
+
+
+def chains(points: list[Point]) -> list[Chain]:
+    """One chain per point that waits for nothing, holding the points that wait for
+    it (the plan lists them in order)."""
+    heads: dict[str, list[Point]] = {}
+    for point in points:
+        heads.setdefault(point.after[0] if point.after else point.key, []).append(point)
+    return [chain(group) for group in heads.values()]
 
 
 def run(points: list[Point], out: Path, workers: int) -> None:
     """Compute the points not yet in `out` on a local Dask cluster."""
-    from distributed import Client, as_completed
-
-    from pdegran.sweeps import local_cluster
-
-    out.mkdir(parents=True, exist_ok=True)
-    todo = [p for p in points if not (out / f"{p.key}.json").is_file()]
+    store = TaskStore(out)
+    todo = [p for p in points if not store.done(p.key)]
     _logger.info("%d points, %d to compute", len(points), len(todo))
-    if not todo:
-        return
     start = time.perf_counter()
-    with local_cluster(workers) as cluster, Client(cluster) as client:
-        client.run(sys.path.insert, 0, str(HERE))  # the workers import the tasks
-        futures, keys = {}, {}
-        by_key = {p.key: p for p in points}
-        for point in todo:  # dependencies first: the plan lists chains in order
-            after = [futures[k] if k in futures else load(out, k) for k in point.after]
-            future = client.submit(
-                point.function,
-                *point.args,
-                *after,
-                key=f"{point.key}-{time.time_ns()}",
-                priority=point.cost,
-                pure=False,
-            )
-            futures[point.key], keys[future.key] = future, point.key
-        for done, future in enumerate(as_completed(list(futures.values())), 1):
-            point = by_key[keys[future.key]]
-            save(out, point, future.result())
-            _logger.info(
-                "%4d/%d %s (%.0f s)",
-                done,
-                len(todo),
-                point.key,
-                time.perf_counter() - start,
-            )
-            future.release()
-    _logger.info("computed %d points in %.0f s", len(todo), time.perf_counter() - start)
+
+    def log(task: Task, record: dict[str, Any]) -> None:
+        _logger.info("%s (%.0f s)", task.key, time.perf_counter() - start)
+
+    with connect(workers=workers) as client:
+        computed = drive(chains(points), store, client, on_result=log)
+    _logger.info("computed %d points in %.0f s", computed, time.perf_counter() - start)
 
 
 # --- analysis ----------------------------------------------------------------------
@@ -853,7 +841,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument(
         "--docs",
         type=Path,
-        default=HERE.parent / "docs",
+        default=HERE / "results",
         help="where the CSV files and charts go",
     )
     parser.add_argument("--sizes", type=int, nargs="+", default=list(sa.SIZES))
@@ -872,12 +860,17 @@ def main(argv: list[str] | None = None) -> None:
         help="py-pde's time steppers to chart (none: exact diffusion only)",
     )
     parser.add_argument("--analyse", action="store_true", help="only analyse --out")
+    parser.add_argument(
+        "--resume", action="store_true", help="continue the points in --out"
+    )
     parser.add_argument("--no-charts", action="store_true", help="only the CSV files")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
     sizes = tuple(sorted(args.sizes))
     start = time.perf_counter()
     if not args.analyse:
+        if not args.resume and args.out.is_dir() and any(args.out.iterdir()):
+            parser.error(f"{args.out} holds points: pass --resume to continue them")
         points = plan(
             sizes, observables=tuple(args.observables), steppers=tuple(args.steppers)
         )

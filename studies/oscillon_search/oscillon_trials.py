@@ -4,7 +4,9 @@
 names, and :func:`run_trial` runs it with a
 :class:`~pdegran.trackers.LocalizedStructureTracker`, which says what the seed became:
 a plain module-level function on a dict, the Dask task of the oscillon search
-(``benchmarks/oscillon_search.py``).
+(``run.py`` beside this module, which imports it by name: Dask workers that the
+script starts inherit its path; workers started elsewhere need this folder on
+theirs).
 """
 
 from __future__ import annotations
@@ -20,14 +22,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pde
 
-from ..core.validation import check_finite_number, check_integer
-from ..scenes import PatchOf, get_scene
-from ..scenes.seeds import Excitations, RingedBump
-from ..trackers.localized import BURST, LocalizedStructureTracker
-from .spec import check_templates, templated_model
+from pdegran.core.validation import check_finite_number, check_integer
+from pdegran.scenes import PatchOf, get_scene
+from pdegran.scenes.seeds import Excitations, RingedBump
+from pdegran.sweeps.spec import check_templates, templated_model
+from pdegran.trackers.localized import BURST, LocalizedStructureTracker
 
 if TYPE_CHECKING:
-    from ..models.granular import GranularPDE
+    from pdegran.models.granular import GranularPDE
 
 SEED_KINDS = ("bump", "ring", "patch", "dipole", "tetramer")
 """tuple: the kinds of seeds a trial can start from (see :func:`make_seed`)"""

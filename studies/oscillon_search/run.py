@@ -5,9 +5,10 @@ runs the map; :class:`~pdegran.trackers.LocalizedStructureTracker` says what
 the seed became (decayed, invaded the domain, unsettled, drifted, or localized with n
 oscillons and their arrangement), from a census of the oscillons of two consecutive
 steps every 100 steps. The search runs in four stages on Dask (trials are plain tasks,
-:func:`~pdegran.sweeps.localized.run_trial` on plain dicts, whose results stream back
-with ``as_completed``; the client writes each record atomically, so an interrupted
-search continues with ``--resume`` and recomputes nothing that was finished):
+:func:`oscillon_trials.run_trial` on plain dicts, run as chains by
+:func:`pdegran.sweeps.drive` and kept in its :class:`~pdegran.sweeps.TaskStore`, the
+sweeps' own; the client writes each record atomically, so an interrupted search
+continues with ``--resume`` and recomputes nothing that was finished):
 
 1. ``bands``: for each family of parameters (c, R, D t_d, alternating conditions) a
    Fig. 4 sweep (:func:`~pdegran.sweeps.run_sweep`, same grid as the trials) gives
@@ -31,7 +32,7 @@ did over the searched parameters).
 
 Run it under ``nice``, in the background, with a log::
 
-    nice -n 10 python benchmarks/oscillon_search.py --out oscillon-search --workers 2 \
+    nice -n 10 python studies/oscillon_search/run.py --out oscillon-search --workers 2 \
         > oscillon-search.log 2>&1 &
 
 The machine is shared: the wall time depends on what else runs.
@@ -46,15 +47,15 @@ import itertools
 import json
 import logging
 import time
-from collections.abc import Generator, Iterable
+from collections.abc import Generator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from oscillon_trials import Trial, run_trial
 
 from pdegran.core.io import csv_table, write_atomic
-from pdegran.sweeps import SweepSpec, run_sweep
-from pdegran.sweeps.localized import Trial, run_trial
+from pdegran.sweeps import Chain, SweepSpec, Task, TaskStore, drive, run_sweep
 from pdegran.trackers.localized import OUTCOMES
 
 _logger = logging.getLogger("oscillon_search")
@@ -158,87 +159,39 @@ SETTINGS_FILE = "settings.json"
 """The settings of the search in its directory (``--resume`` needs the same)."""
 
 
-# --- the output directory -----------------------------------------------------------
-class TrialStore:
-    """One JSON record per trial (``trials/<key>.json``), written atomically."""
-
-    def __init__(self, path: Path):
-        self.path = path / "trials"
-        self.path.mkdir(parents=True, exist_ok=True)
-
-    def read(self, trial: Trial) -> dict[str, Any] | None:
-        """The record of a finished trial, or None."""
-        path = self.path / f"{trial.key}.json"
-        return json.loads(path.read_text()) if path.is_file() else None
-
-    def write(self, record: dict[str, Any], states: np.ndarray | None) -> None:
-        """The states (if given), then the record: a record marks a finished trial."""
-        path = self.path / f"{record['key']}.json"
-        if states is not None:
-            buffer = io.BytesIO()
-            np.save(buffer, states, allow_pickle=False)
-            write_atomic(path.with_suffix(".npy"), buffer.getvalue())
-        write_atomic(path, json.dumps(record, indent=1, allow_nan=False).encode())
-
-    def records(self) -> list[dict[str, Any]]:
-        """Every finished record."""
-        return [json.loads(p.read_text()) for p in sorted(self.path.glob("*.json"))]
-
-
 # --- running trials: each chain is a generator of trials ---------------------------
-Chain = Generator[Trial, dict[str, Any], None]
+TrialChain = Generator[Trial, dict[str, Any], None]
 """A chain of trials: it yields a trial, receives its record, yields the next."""
 
-
-def drive(
-    client, store: TrialStore, chains: Iterable[tuple[Chain, dict[str, Any]]]
-) -> int:
-    """Run chains of trials on Dask; return the number of trials simulated.
-
-    Each chain's next trial is submitted as soon as the previous one is back
-    (``as_completed`` with futures added on the way); trials finished before (a
-    resumed search) are read instead of run. `chains` pairs each chain with labels
-    that go into its records (stage, family, seed label, fraction).
-    """
-    from distributed import as_completed
-
-    finished = as_completed()
-    # the chains waiting for each trial: two chains may ask for the same one, and
-    # Dask gives both the same future
-    waiting: dict[str, list[tuple[Chain, dict[str, Any]]]] = {}
-    computed = 0
-
-    def advance(chain: Chain, labels: dict[str, Any], record=None) -> None:
-        """Feed records to the chain until it asks for a trial not yet run."""
-        try:
-            trial = next(chain) if record is None else chain.send(record)
-            while (known := store.read(trial)) is not None:
-                trial = chain.send(known)
-        except StopIteration:
-            return
-        key = f"trial-{trial.key}"
-        if key not in waiting:
-            finished.add(client.submit(run_trial, trial.to_dict(), key=key))
-        waiting.setdefault(key, []).append((chain, labels))
-
-    for chain, labels in chains:
-        advance(chain, labels)
-    for future in finished:
-        result = future.result()
-        chains_of_trial = waiting.pop(future.key)
-        for i, (chain, labels) in enumerate(chains_of_trial):
-            record = labels | result["record"]
-            if i == 0:  # written (and counted) once, with the first chain's labels
-                localized = record["outcome"] in ("localized", "drifted", "unsettled")
-                store.write(record, result["states"] if localized else None)
-                computed += 1
-                if computed % 50 == 0:
-                    _logger.info("%d trials simulated", computed)
-            advance(chain, labels, record)
-    return computed
+KEPT = ("localized", "drifted", "unsettled")
+"""The outcomes whose two final states are kept beside the record."""
 
 
-def single(trial: Trial) -> Chain:
+def trial_task(trial: Trial, labels: dict[str, Any]) -> Task:
+    """The task of a trial, keyed by the trial's settings; `labels` (stage, family,
+    seed label, fraction) go into its record."""
+    return Task(
+        key=trial.key,
+        function=run_trial,
+        args=(trial.to_dict(),),
+        array="states",
+        keep=lambda record: record["outcome"] in KEPT,
+        labels=labels,
+    )
+
+
+def as_tasks(chain: TrialChain, labels: dict[str, Any]) -> Chain:
+    """A chain of trials as a chain of tasks for :func:`~pdegran.sweeps.drive`."""
+    try:
+        trial = next(chain)
+        while True:
+            result = yield trial_task(trial, labels)
+            trial = chain.send(result.record)
+    except StopIteration:
+        return
+
+
+def single(trial: Trial) -> TrialChain:
     """A chain of one trial."""
     yield trial
 
@@ -331,7 +284,7 @@ def is_target(record: dict[str, Any]) -> bool:
 
 def bisection(
     name: str, epsilon: float, label: str, low: float, high: float, args
-) -> Chain:
+) -> TrialChain:
     """Bisect in alpha towards the lowest alpha at which a seed survives.
 
     `low` decayed and `high` did not. Each midpoint that decays raises `low`, any
@@ -390,7 +343,7 @@ def candidates(records: list[dict[str, Any]], per_kind: int) -> list[dict]:
     return chosen
 
 
-def confirm_chain(record: dict[str, Any], args) -> Chain:
+def confirm_chain(record: dict[str, Any], args) -> TrialChain:
     """The candidate's trial again for five noise seeds, longer."""
     for noise_seed in range(args.confirm_seeds):
         yield make_trial(
@@ -611,7 +564,7 @@ def plan_of(args) -> dict[str, tuple]:
 def search(args, client) -> dict[str, Any]:
     """Run the four stages; return the summary written to ``search.json``."""
     out: Path = args.out
-    store = TrialStore(out)
+    store = TaskStore(out / "trials")
     plan = plan_of(args)
     fractions = tuple(float(f) for f in args.fractions)
     timing, computed = {}, {}
@@ -622,7 +575,9 @@ def search(args, client) -> dict[str, Any]:
 
     def stage(name: str, chains) -> list[dict[str, Any]]:
         t0 = time.perf_counter()
-        computed[name] = drive(client, store, chains)
+        computed[name] = drive(
+            [as_tasks(chain, labels) for chain, labels in chains], store, client
+        )
         timing[name] = time.perf_counter() - t0
         _logger.info(
             "stage %s: %d trials in %.0f s", name, computed[name], timing[name]
