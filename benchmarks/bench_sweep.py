@@ -8,7 +8,8 @@ and the start is reported separately. Prints the median wall time per worker cou
 the workers' CPU time per point and the cores they got (CPU time over wall time: on
 a machine busy with other work, two workers get less than two cores), the CPU time of
 the rest of the sweep (this process: the client, the scheduler, the nannies and the
-writing of each point), which on two cores competes with two workers, the ratio of
+writing of each point) and its share of all the CPU time the sweep took ("rest/CPU"),
+which on two cores competes with two workers, the ratio of
 1 worker over N per repeat and its median, and the load average.
 
 The default is a reduced Fig. 4 (64^2, alpha step 1, 100 steps per point); the full
@@ -26,6 +27,10 @@ import resource
 import statistics
 import tempfile
 import time
+
+# imported here as the pdegran command imports it: the workers import this main
+# module before Dask sets their environment
+import numba  # noqa: F401
 
 
 def _warm() -> int:
@@ -112,14 +117,18 @@ def main() -> None:
     walls = {n: [run["wall"] for run in runs[n]] for n in args.workers}
     print(
         f"\n{'workers':>8} {'median wall [s]':>16} {'CPU s/point':>12} "
-        f"{'cores used':>11} {'cluster start [s]':>18}"
+        f"{'cores used':>11} {'rest/CPU':>9} {'cluster start [s]':>18}"
     )
-    for n in args.workers:
+    for n, timed in runs.items():
         wall = statistics.median(walls[n])
-        per_point = statistics.median(r["cpu"] / r["points"] for r in runs[n])
-        cores = statistics.median(r["cpu"] / r["wall"] for r in runs[n])
-        start = statistics.median(r["start"] for r in runs[n])
-        print(f"{n:>8} {wall:>16.1f} {per_point:>12.3f} {cores:>11.2f} {start:>18.1f}")
+        per_point = statistics.median(r["cpu"] / r["points"] for r in timed)
+        cores = statistics.median(r["cpu"] / r["wall"] for r in timed)
+        start = statistics.median(r["start"] for r in timed)
+        rest = statistics.median(r["client"] / (r["client"] + r["cpu"]) for r in timed)
+        print(
+            f"{n:>8} {wall:>16.1f} {per_point:>12.3f} {cores:>11.2f} {rest:>9.1%} "
+            f"{start:>18.1f}"
+        )
     for n in args.workers[1:]:
         ratios = [a / b for a, b in zip(walls[base], walls[n], strict=True)]
         per = ", ".join(f"{r:.2f}" for r in ratios)

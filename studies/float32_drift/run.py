@@ -6,67 +6,79 @@ from identical values) in float64 and in float32, and prints at logarithmically 
 steps: the relative difference of the two fields (max and RMS, relative to the
 float64 field's range) and the relative mass drift of each run (masses summed in
 float64, so the drift is the state's and not that of the summation). At the end it
-classifies both final states.
+classifies both final states. Each setting is a task (``drift_runs.py``) run by
+:func:`pdegran.sweeps.drive` and kept in its :class:`~pdegran.sweeps.TaskStore` in
+``--work``; the table also goes to ``--out`` as CSV.
 
-Run: ``python benchmarks/float32_drift.py [--size 128] [--steps 10000]``
+Run: ``python studies/float32_drift/run.py [--size 128] [--steps 10000]``
 """
 
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
-import numpy as np
-import pde
+import drift_runs
 
-import pdegran
-from pdegran.analysis import classify
+from pdegran.core.io import csv_table, write_atomic
+from pdegran.sweeps import Task, TaskStore, connect, drive, single
 
-SETTINGS = {"squares": (3.0, -3.0), "stripes": (11.0, 3.0)}
-
-
-def checkpoints(steps: int) -> list[int]:
-    """1, 2, 5, 10, 20, 50, ... up to `steps`."""
-    points = [m * 10**e for e in range(8) for m in (1, 2, 5) if m * 10**e < steps]
-    return [*points, steps]
+COLUMNS = ["step", "max_diff", "rms_diff", "drift_float64", "drift_float32"]
 
 
-def main() -> None:
-    """Print the table for each setting."""
+def print_table(record: dict) -> None:
+    """The table of one setting, as the study prints it."""
+    print(
+        f"{record['setting']} (alpha={record['alpha']:g}, "
+        f"epsilon={record['epsilon']:+g}), {record['size']}^2:"
+    )
+    print(
+        f"{'step':>7} {'max |d|/range':>14} {'rms d/range':>12} "
+        f"{'drift f64':>10} {'drift f32':>10}"
+    )
+    for row in record["rows"]:
+        print(
+            f"{row['step']:>7} {row['max_diff']:>14.2e} {row['rms_diff']:>12.2e} "
+            f"{row['drift_float64']:>10.2e} {row['drift_float32']:>10.2e}"
+        )
+    kinds = record["kinds"]
+    print(f"final pattern: float64 {kinds['float64']}, float32 {kinds['float32']}")
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Run (or read) both settings, print their tables, write the CSV."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, default=128)
     parser.add_argument("--steps", type=int, default=10_000)
     parser.add_argument("--seed", type=int, default=0)
-    args = parser.parse_args()
-    grid = pde.CartesianGrid([[0, args.size]] * 2, args.size, periodic=True)
-    start = pdegran.initial_state(grid, seed=args.seed, dtype=np.float32)
-    for name, (alpha, epsilon) in SETTINGS.items():
-        eq = pdegran.GranularPDE(alpha=alpha, epsilon=epsilon)
-        states = {
-            "float64": pde.ScalarField(grid, start.data, dtype=np.float64),
-            "float32": start.copy(),
-        }
-        mass0 = start.data.sum(dtype=np.float64)
-        print(f"{name} (alpha={alpha:g}, epsilon={epsilon:+g}), {args.size}^2:")
-        print(
-            f"{'step':>7} {'max |d|/range':>14} {'rms d/range':>12} "
-            f"{'drift f64':>10} {'drift f32':>10}"
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--work", type=Path, default=Path("float32_drift_work"))
+    parser.add_argument("--out", type=Path, default=Path("float32_drift.csv"))
+    parser.add_argument("--resume", action="store_true", help="continue --work")
+    args = parser.parse_args(argv)
+    if not args.resume and args.work.is_dir() and any(args.work.iterdir()):
+        parser.error(f"{args.work} holds runs: pass --resume to continue them")
+    store = TaskStore(args.work)
+    keys = {
+        name: f"{name}-{args.size}-{args.steps}-s{args.seed}"
+        for name in drift_runs.SETTINGS
+    }
+    chains = [
+        single(
+            Task(key, drift_runs.drift_run, (name, args.size, args.steps, args.seed))
         )
-        t = 0
-        for step in checkpoints(args.steps):
-            for key, state in states.items():
-                states[key] = eq.solve(state, t_range=(t, step), tracker=None)
-            t = step
-            f64, f32 = states["float64"].data, states["float32"].data
-            diff = f32.astype(np.float64) - f64
-            extent = np.ptp(f64) or 1.0
-            drifts = [s.data.sum(dtype=np.float64) / mass0 - 1 for s in states.values()]
-            print(
-                f"{step:>7} {np.abs(diff).max() / extent:>14.2e} "
-                f"{np.sqrt(np.mean(diff**2)) / extent:>12.2e} "
-                f"{drifts[0]:>10.2e} {drifts[1]:>10.2e}"
-            )
-        kinds = {key: classify(state).kind for key, state in states.items()}
-        print(f"final pattern: float64 {kinds['float64']}, float32 {kinds['float32']}")
+        for name, key in keys.items()
+    ]
+    with connect(workers=args.workers) as client:
+        drive(chains, store, client)
+    rows = []
+    for key in keys.values():
+        record = store.read(key)
+        print_table(record)
+        rows += [
+            [record["setting"]] + [row[c] for c in COLUMNS] for row in record["rows"]
+        ]
+    write_atomic(args.out, csv_table(["setting", *COLUMNS], rows))
 
 
 if __name__ == "__main__":

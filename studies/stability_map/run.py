@@ -29,7 +29,11 @@ py-pde's numpy backend (the same py-pde code, no compilation), implicit Euler an
 Crank-Nicolson on numba (numba compiles every point anew, seconds each: the run takes
 tens of minutes). Writes a PNG and the CSV of every point.
 
-Run: ``python benchmarks/stability_map.py [--out docs/stability_map.png]``
+Every (dx, method) is a task (``stability_points.py`` beside this script) run by
+:func:`pdegran.sweeps.drive` and kept in its :class:`~pdegran.sweeps.TaskStore` in
+``--work`` (the sweeps' store), so an interrupted map continues with ``--resume``.
+
+Run: ``python studies/stability_map/run.py [--out results/stability_map.png]``
 (``--replot`` redraws the PNG from the CSV)
 """
 
@@ -38,7 +42,7 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-import time
+import re
 from pathlib import Path
 
 import matplotlib as mpl
@@ -46,143 +50,36 @@ import matplotlib as mpl
 mpl.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
-import pde
-from pde.solvers.base import ConvergenceError, SolverBase
-from scipy import fft
+import stability_points as sp
 
-import pdegran
-from pdegran.models.granular import TransferStage
-from pdegran.models.granular.condition import Condition
-from pdegran.models.granular.diffusion.explicit import RK4_STABILITY_LIMIT
-from pdegran.models.granular.diffusion.fixed_point import relaxation
-from pdegran.models.granular.diffusion.symbol import (
-    laplacian_symbol,
-    periodic_grid,
-)
+from pdegran.sweeps import Task, TaskStore, connect, drive, single
 
-DIFFUSION = 3.65
-ACCURACY = 0.02
-GROWTH_RTOL = 1e-9
-PANELS = {
-    "euler": ("euler", None, "numpy", 2.0),
-    "runge-kutta (RK4)": ("runge-kutta", None, "numpy", RK4_STABILITY_LIMIT),
-    "implicit": ("implicit", None, "numba", 1.0),
-    "crank-nicolson, explicit_fraction=0 (py-pde)": (
-        "crank-nicolson",
-        0.0,
-        "numba",
-        2.0,
-    ),
-    "crank-nicolson, explicit_fraction=None (pdegran)": (
-        "crank-nicolson",
-        "pdegran",
-        "numba",
-        None,
-    ),
-}
-"""dict: panel title -> (py-pde solver, explicit_fraction, backend, the bound on
-h max|lambda| beyond which pdegran refuses, None if none)"""
-CLASSES = {
-    "stable and accurate": ("o", "tab:green"),
-    "inaccurate": ("^", "tab:orange"),
-    "not converged": ("s", "tab:purple"),
-    "unstable": ("x", "tab:red"),
-}
+HERE = Path(__file__).resolve().parent
+CLASSES = sp.CLASSES
+DIFFUSION, ACCURACY, PANELS = sp.DIFFUSION, sp.ACCURACY, sp.PANELS
 
 
-def pattern_input(length: float, dx: float) -> np.ndarray:
-    """The density a saturated squares pattern hands to the second stage."""
-    n = round(length / dx)
-    grid = pde.CartesianGrid([[0, length], [0, length]], n, periodic=True)
-    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=6, diffusion=DIFFUSION)
-    state = eq.solve(pdegran.initial_state(grid, seed=0), t_range=40, tracker=None)
-    density = state.data.copy()
-    cond = Condition(alpha=3, epsilon=-3, radius=6, diffusion=DIFFUSION, c=0.7)
-    TransferStage(density.shape, dx, cond)(density)
-    return density
+def slug(title: str) -> str:
+    """A panel's title as part of a file name."""
+    return re.sub(r"[^a-z0-9.=-]+", "_", title.lower()).strip("_")
 
 
-def stiffest_mode(shape: tuple[int, int], dx: float) -> np.ndarray:
-    """10 plus the Fourier mode of the most negative eigenvalue of the Laplacian."""
-    symbol = laplacian_symbol(shape, dx)
-    iy, ix = np.unravel_index(np.argmin(symbol), symbol.shape)
-    ky = 2 * np.pi * fft.fftfreq(shape[0])[iy]
-    kx = 2 * np.pi * fft.rfftfreq(shape[1])[ix]
-    y, x = np.indices(shape)
-    return 10 + np.cos(ky * y + kx * x)
-
-
-def make_run(name: str, fraction, backend: str, shape, dx: float, steps: int):
-    """py-pde's solver over one map step, as a function of the density."""
-    grid = periodic_grid(shape, dx)
-    field = pde.ScalarField(grid)
-    kwargs = {}
-    if fraction is not None:
-        if fraction == "pdegran":
-            half = DIFFUSION / steps * float(-laplacian_symbol(shape, dx).min()) / 2
-            fraction = relaxation(half)
-        kwargs["explicit_fraction"] = fraction
-    eq = pde.DiffusionPDE(diffusivity=DIFFUSION, bc="periodic")
-    solver = SolverBase.from_name(name, eq, backend=backend, **kwargs)
-    stepper = solver.make_stepper(field, dt=1 / steps)
-
-    def run(density: np.ndarray) -> np.ndarray:
-        field.data[...] = density
-        with np.errstate(all="ignore"):
-            stepper(field, 0.0, 1.0)
-        return field.data.copy()
-
-    return run
-
-
-def classify(run, probe: np.ndarray, density: np.ndarray, exact: np.ndarray) -> dict:
-    """Classify one point as the module docstring says."""
-    result = {"growth": math.nan, "error": math.nan}
-    try:
-        out = run(probe)
-    except ConvergenceError:
-        return result | {"class": "not converged"}
-    result["growth"] = float(np.std(out) / np.std(probe))
-    if not np.isfinite(result["growth"]) or result["growth"] > 1 + GROWTH_RTOL:
-        return result | {"class": "unstable"}
-    try:
-        out = run(density)
-    except ConvergenceError:
-        return result | {"class": "not converged"}
-    result["error"] = float(np.sqrt(np.mean((out - exact) ** 2)) / np.std(exact))
-    accurate = result["error"] <= ACCURACY
-    return result | {"class": "stable and accurate" if accurate else "inaccurate"}
-
-
-def substep_counts(dx: float, window: int) -> list[int]:
-    """Substep counts around the explicit Euler bound for this dx, factor 2 apart."""
-    euler = DIFFUSION * 8 / dx**2 / 2
-    counts = {
-        max(1, round(euler * 2 ** (j + 0.25))) for j in range(-window, window + 1)
-    }
-    return sorted(counts)
-
-
-def measure(length: float, spacings, window: int, log) -> list[dict]:
-    """Classify every point of the map."""
-    rows = []
-    for dx in spacings:
-        density = pattern_input(length, dx)
-        exact = pdegran.diffuse(
-            density, diffusion=DIFFUSION, dx=dx, method="spectral-fd"
-        )
-        probe = stiffest_mode(density.shape, dx)
-        for title, (name, fraction, backend, _) in PANELS.items():
-            for steps in substep_counts(dx, window):
-                start = time.perf_counter()
-                run = make_run(name, fraction, backend, density.shape, dx, steps)
-                row = {"method": title, "dx": dx, "steps": steps}
-                row |= {"h": DIFFUSION / steps, "h_over_dx2": DIFFUSION / steps / dx**2}
-                row |= classify(run, probe, density, exact)
-                row["seconds"] = time.perf_counter() - start
-                rows.append(row)
-                log(row)
-    return rows
+def measure(args) -> list[dict]:
+    """Classify every point of the map: one task per dx and method, kept in the
+    task store ``--work`` (so that ``--resume`` recomputes nothing finished)."""
+    store = TaskStore(args.work)
+    keys = []
+    chains = []
+    for dx in args.spacings:
+        for title in PANELS:
+            key = f"dx{dx:g}-{slug(title)}-w{args.window}-L{args.length:g}"
+            fn_args = (args.length, dx, title, args.window)
+            chains.append(single(Task(key, sp.measure_panel, fn_args)))
+            keys.append(key)
+    with connect(workers=args.workers) as client:
+        drive(chains, store, client)
+    rows = [row for key in keys for row in store.read(key)["rows"]]
+    return [{k: math.nan if v is None else v for k, v in row.items()} for row in rows]
 
 
 def plot(rows: list[dict], path: Path) -> None:
@@ -224,16 +121,27 @@ def plot(rows: list[dict], path: Path) -> None:
     fig.savefig(path, dpi=100)
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    """Parse the arguments, classify the points (or replot), write CSV and PNG."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--length", type=float, default=32.0)
     parser.add_argument("--spacings", type=float, nargs="+", default=[2, 1, 0.5, 0.25])
     parser.add_argument("--window", type=int, default=3)
-    parser.add_argument("--out", type=Path, default=Path("docs/stability_map.png"))
+    parser.add_argument(
+        "--out", type=Path, default=HERE / "results" / "stability_map.png"
+    )
+    parser.add_argument(
+        "--work",
+        type=Path,
+        default=Path("stability_map_work"),
+        help="the task store of the points (resumable)",
+    )
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--resume", action="store_true", help="continue --work")
     parser.add_argument(
         "--replot", action="store_true", help="only plot the CSV written before"
     )
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     table = args.out.with_suffix(".csv")
     if args.replot:
         with open(table, newline="") as file:
@@ -242,17 +150,10 @@ def main() -> None:
             row["h"], row["dx"] = float(row["h"]), float(row["dx"])
         plot(rows, args.out)
         return
-
-    def log(row: dict) -> None:
-        print(
-            f"{row['method']:46s} dx={row['dx']:<5g} n={row['steps']:<5d} "
-            f"h/dx^2={row['h_over_dx2']:<8.3g} {row['class']:20s} "
-            f"growth={row['growth']:.4g} error={row['error']:.3g} "
-            f"({row['seconds']:.0f} s)",
-            flush=True,
-        )
-
-    rows = measure(args.length, args.spacings, args.window, log)
+    if not args.resume and args.work.is_dir() and any(args.work.iterdir()):
+        parser.error(f"{args.work} holds points: pass --resume to continue them")
+    rows = measure(args)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
     with open(table, "w", newline="") as file:
         writer = csv.DictWriter(file, fieldnames=list(rows[0]))
         writer.writeheader()
