@@ -70,8 +70,9 @@ def measure(args) -> list[dict]:
     store = TaskStore(args.work)
     keys = []
     chains = []
+    titles = [t for t in PANELS if not args.numpy_only or PANELS[t][2] == "numpy"]
     for dx in args.spacings:
-        for title in PANELS:
+        for title in titles:
             key = f"dx{dx:g}-{slug(title)}-w{args.window}-L{args.length:g}"
             fn_args = (args.length, dx, title, args.window)
             chains.append(single(Task(key, sp.measure_panel, fn_args)))
@@ -138,6 +139,11 @@ def main(argv: list[str] | None = None) -> None:
     )
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--resume", action="store_true", help="continue --work")
+    parser.add_argument(
+        "--numpy-only",
+        action="store_true",
+        help="only the methods on py-pde's numpy backend (Euler, RK4: no compiling)",
+    )
     parser.add_argument(
         "--replot", action="store_true", help="only plot the CSV written before"
     )
