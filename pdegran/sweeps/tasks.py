@@ -27,7 +27,9 @@ clusters, workers started by hand with ``dask worker``, several threads per work
 Before it does, numba reads its environment again: a worker that imported numba
 before Dask set ``NUMBA_NUM_THREADS`` would otherwise launch its thread pool with the
 old size and then fail at its next compilation ("Cannot set NUMBA_NUM_THREADS to a
-different value once the threads have been launched").
+different value once the threads have been launched"); where the pool started before
+(something ran numba in the worker outside a task), the variable is set back to the
+pool's size, so that compiling works, and the task still runs on one thread.
 """
 
 from __future__ import annotations
@@ -76,7 +78,11 @@ def run_task(function: Callable[..., Any], *args: Any, threads: int = TASK_THREA
     import numba
     from numba.core import config
 
-    config.reload_config()  # before the pool starts: its size from the environment
+    try:
+        config.reload_config()  # before the pool starts: its size from the environment
+    except RuntimeError:  # the pool started before Dask changed the environment
+        os.environ["NUMBA_NUM_THREADS"] = str(config.NUMBA_NUM_THREADS)
+        config.reload_config()  # the environment as the pool is: compiling works
     numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     return function(*args)
 

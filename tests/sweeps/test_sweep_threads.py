@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 
+import numba
 import pytest
 
 from pdegran.sweeps.tasks import run_task
@@ -64,25 +65,35 @@ def probe():
     return before, numba.get_num_threads()
 
 
+def pool():
+    return numba.get_num_threads()  # starts the pool, outside any task
+
+
 if __name__ == "__main__":
+    import sys
+
     env = {"NUMBA_NUM_THREADS": "1"}
     with (
         LocalCluster(n_workers=1, processes=True, dashboard_address=":0", env=env)
         as cluster,
         Client(cluster) as client,
     ):
+        if sys.argv[1:] == ["started"]:
+            print(list(client.run(pool).values()))
         print(client.submit(run_task, probe).result())
 """
 
 
-def test_worker_that_imported_numba_early_runs_one_thread(tmp_path):
+@pytest.mark.parametrize("started", [False, True])
+def test_worker_that_imported_numba_early_runs_one_thread(tmp_path, started):
     """A worker whose main module imported numba before Dask set its environment
-    (the ``pdegran`` command's workers) runs tasks on one thread and compiles."""
+    (the ``pdegran`` command's workers) runs tasks on one thread and compiles, also
+    where its pool was started (with two threads) before the first task."""
     script = tmp_path / "parent.py"
     script.write_text(PARENT)
     env = {k: v for k, v in os.environ.items() if k != "NUMBA_NUM_THREADS"}
     done = subprocess.run(
-        [sys.executable, str(script)],
+        [sys.executable, str(script), *(["started"] if started else [])],
         capture_output=True,
         text=True,
         env=env,
@@ -90,4 +101,8 @@ def test_worker_that_imported_numba_early_runs_one_thread(tmp_path):
         check=False,
     )
     assert done.returncode == 0, done.stderr[-2000:]
-    assert done.stdout.strip().splitlines()[-1] == "(1, 1)"
+    lines = done.stdout.strip().splitlines()
+    assert lines[-1] == "(1, 1)"
+    if started:
+        default = numba.config.NUMBA_DEFAULT_NUM_THREADS  # as numba first read it
+        assert lines[0] == f"[{default}]"
