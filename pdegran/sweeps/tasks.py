@@ -151,8 +151,9 @@ class Task:
     """One task of a chain: its key in the store, its function and arguments.
 
     A :class:`TaskResult` among the arguments is passed to the function as the dict
-    the task returned (``{"record": ..., <array>: ...}``), its array read from the
-    store only when the task is submitted.
+    the task returned (``{"record": ..., <array>: ...}``): for a task that ran in
+    this drive, as its future (the data stays on the worker that holds it), for one
+    read from the store, with its array read only when the task is submitted.
     """
 
     key: str
@@ -183,6 +184,7 @@ class TaskResult:
         name: str | None = None,
         array: np.ndarray | None = None,
         store: TaskStore | None = None,
+        future: distributed.Future | None = None,
     ):
         """
         Args:
@@ -191,10 +193,13 @@ class TaskResult:
             name (str, optional): The result's entry that holds the array
             array (:class:`~numpy.ndarray`, optional): The array, if in memory
             store (:class:`TaskStore`, optional): Where to read the array from
+            future (:class:`distributed.Future`, optional): The task's future, if it
+                ran in this drive
         """
         self.key = key
         self.record = record
         self.name = name
+        self.future = future
         self._array = array
         self._store = store
 
@@ -226,9 +231,11 @@ def single(task: Task) -> Chain:
     yield task
 
 
-def _arguments(args: tuple) -> tuple:
-    """The arguments to submit: results of earlier tasks as their payload."""
-    return tuple(a.payload() if isinstance(a, TaskResult) else a for a in args)
+def _argument(value: Any) -> Any:
+    """An argument to submit: an earlier task's future, or its payload."""
+    if not isinstance(value, TaskResult):
+        return value
+    return value.future if value.future is not None else value.payload()
 
 
 class _Driver:
@@ -263,7 +270,7 @@ class _Driver:
             future = self._client().submit(
                 run_task,
                 task.function,
-                *_arguments(task.args),
+                *map(_argument, task.args),
                 key=f"pdegran-{self.token}-{task.key}",
                 priority=task.priority,
                 pure=False,
@@ -290,8 +297,8 @@ class _Driver:
                 self.computed += 1
                 if self.on_result is not None:
                     self.on_result(task, record)
-            self.advance(chain, TaskResult(key, record, name=task.array, array=array))
-        future.release()
+            done = TaskResult(key, record, name=task.array, array=array, future=future)
+            self.advance(chain, done)
 
 
 def drive(
