@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pde
 import pytest
+from scipy import fft
 
 import pdegran
 from pdegran.models.base import MapStepError
@@ -68,7 +69,10 @@ def test_admissible_substeps_are_accepted(method, steps, options):
     [
         ({"method": "euler", "options": {"maxerror": 1}}, "takes no option 'maxerror'"),
         ({"method": "spectral", "options": {"backend": "numpy"}}, "no option"),
-        ({"method": "implicit", "options": {"maxiter": 0}}, "maxiter must be a whole"),
+        (
+            {"method": "implicit", "options": {"maxiter": 0}},
+            "maxiter must be an integer >= 1",
+        ),
         ({"method": "implicit", "options": {"maxerror": -1}}, "maxerror must be > 0"),
         (
             {"method": "crank-nicolson", "options": {"explicit_fraction": 1}},
@@ -79,9 +83,9 @@ def test_admissible_substeps_are_accepted(method, steps, options):
         ({"method": "scipy", "options": {"method": "LSODA"}}, "dense Jacobian"),
         ({"method": "scipy", "options": {"method": "Euler"}}, "method must be one of"),
         ({"method": "heat"}, "diffusion_method must be one of"),
-        ({"method": "euler", "steps": 0}, "diffusion_steps must be a whole number"),
-        ({"method": "euler", "steps": 2.5}, "diffusion_steps must be a whole number"),
-        ({"method": "euler", "steps": True}, "diffusion_steps must be a whole number"),
+        ({"method": "euler", "steps": 0}, "diffusion_steps must be an integer >= 1"),
+        ({"method": "euler", "steps": 2.5}, "diffusion_steps must be an integer >= 1"),
+        ({"method": "euler", "steps": True}, "diffusion_steps must be an integer >= 1"),
     ],
 )
 def test_bad_options_are_refused(rng, kwargs, match):
@@ -102,7 +106,7 @@ def test_sizes_beyond_the_feasible_are_refused():
 
 def test_other_data_types_are_refused():
     """The stage keeps float64 or float32 and refuses the rest."""
-    with pytest.raises(ValueError, match="float64 or float32 densities, not float16"):
+    with pytest.raises(ValueError, match="must be float64 or float32, not float16"):
         DiffusionStage((8, 8), 1.0, 1.0, dtype=np.float16)
 
 
@@ -114,17 +118,22 @@ def test_maxerror_below_float32_round_off_is_refused(rng):
         pdegran.diffuse(
             density, diffusion=3.65, method="implicit", steps=64, options=options
         )
+    double = density.astype(np.float64)
     out = pdegran.diffuse(
-        density.astype(float),
-        diffusion=3.65,
-        method="implicit",
-        steps=64,
-        options=options,
-    )  # fine in float64
+        double, diffusion=3.65, method="implicit", steps=64, options=options
+    )  # fine in float64, and it reaches the tight maxerror
     assert out.dtype == np.float64
+    # 64 implicit Euler substeps divide each mode by (1 - D t_d / 64 lambda(k))^64,
+    # lambda the 5-point symbol; float32 could not come within 1e-7 of it near 10
+    # (its spacing there is 9.5e-7), and maxerror = 1e-6 does not either (7e-7)
+    ky = 2 * np.pi * fft.fftfreq(8)[:, None]
+    kx = 2 * np.pi * fft.rfftfreq(8)[None, :]
+    symbol = -4 * (np.sin(ky / 2) ** 2 + np.sin(kx / 2) ** 2)
+    exact = fft.irfft2(fft.rfft2(double) / (1 - 3.65 / 64 * symbol) ** 64, s=(8, 8))
+    np.testing.assert_allclose(out, exact, rtol=0, atol=1e-7)
 
 
-def test_non_converged_iteration_stops_the_run_with_step_and_cause(rng):
+def test_non_converged_iteration_stops_the_run_with_step_and_cause():
     """py-pde's ConvergenceError becomes an error naming method, step and cause."""
     grid = pde.CartesianGrid([[0, 16], [0, 16]], 16, periodic=True)
     state = pdegran.initial_state(grid, seed=1)
@@ -183,5 +192,5 @@ def test_model_refuses_options_no_method_takes():
         pdegran.GranularPDE(alpha=3, epsilon=-3, diffusion_options={"maxerror": 1e-8})
     with pytest.raises(ValueError, match="diffusion_method must be one of"):
         pdegran.Condition(alpha=3, epsilon=-3, diffusion_method="fft")
-    with pytest.raises(ValueError, match="diffusion_steps must be a whole number"):
+    with pytest.raises(ValueError, match="diffusion_steps must be an integer >= 1"):
         pdegran.GranularPDE(alpha=3, epsilon=-3, diffusion_steps=-2)
