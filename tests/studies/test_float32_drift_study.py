@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import csv
 
+import pytest
 
+
+@pytest.mark.slow
 def test_small_drift_table_and_resume(run_study, tree, tmp_path):
     """32^2, 20 steps: both settings, float32 close to float64 after one step, the
     mass of both kept;
