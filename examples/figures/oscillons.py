@@ -1,7 +1,7 @@
 """Oscillons, a dipole and a triangular tetramer, and how they grow past their limit.
 
 The scenes "oscillon", "dipole" and "tetramer" (found by
-``benchmarks/oscillon_search.py``) are localized period-2 structures: each oscillon is
+``studies/oscillon_search/run.py``) are localized period-2 structures: each oscillon is
 a peak at one step and a crater at the next, so both phases are shown, at the end of
 the run and one step later. Past the upper limit of the localized structures they
 grow: "oscillon-nucleation" (eps = -2) nucleates new oscillons beside a tetramer,

@@ -228,7 +228,7 @@ register_scene(
     )
 )
 
-# Single oscillons, dipoles and tetramers were found by benchmarks/oscillon_search.py
+# Single oscillons, dipoles and tetramers were found by studies/oscillon_search/run.py
 # (README, "Oscillons and localized structures"); each lives in a narrow window of
 # alpha just above the lowest alpha at which its seed survives. Survival over seeds 0
 # to 4 was checked by running them (tests/scenes/test_oscillon_scenes.py).

@@ -2,7 +2,7 @@
 
 Both tests start from a few long-wave cosines of small amplitude at eps = 0, where the
 transfer is a smooth map, and take one step, so that the errors are those of the
-discretizations and not of the pattern's growth (``benchmarks/speed_accuracy.py``
+discretizations and not of the pattern's growth (``studies/speed_accuracy/run.py``
 charts them over many steps).
 """
 

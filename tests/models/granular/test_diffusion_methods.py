@@ -3,7 +3,7 @@
 py-pde's solvers run on its numpy backend here: numba compiles a solver for every
 grid, method and substep (5 to 60 s each on the shared machine), while the numpy
 backend runs the same py-pde code uncompiled. Both apply py-pde's Laplacian from the
-same factory; ``benchmarks/stability_map.py`` runs the numba backend against
+same factory; ``studies/stability_map/run.py`` runs the numba backend against
 spectral-fd.
 """
 
