@@ -300,7 +300,8 @@ def test_granular_squares_and_stripes():
     assert result.phase == "peaks"
     # saturated squares are wider than the linear 12.8 (and the paper's 2 R = 12):
     # 14.3-14.8 at dx = 1 for every method and seed of the speed-accuracy study
-    # (studies/speed_accuracy/results/speed_accuracy_points.csv), 14.52-14.80 for seeds 0-2 here
+    # (studies/speed_accuracy/results/speed_accuracy_points.csv), 14.52-14.80 for
+    # seeds 0-2 here
     assert result.wavelength == pytest.approx(14.6, rel=0.03)
     _, stripes = _granular(150, alpha=11, epsilon=3, c=0.7)
     assert classify(stripes).kind == "stripes"
