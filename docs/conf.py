@@ -91,7 +91,7 @@ nitpick_ignore_regex = [
     ("py:.*", r"(OSError|FileNotFoundError|KeyboardInterrupt|SystemExit|Exception)"),
     ("py:.*", r"(bool|int|float|str|bytes|dict|list|tuple|set|frozenset|type|object)"),
     ("py:.*", r"(None|callable|sequence|optional|array|array_like|function|round)"),
-    ("py:.*", r"(array-like|iterable|class|mapping|generator|path-like|collection)"),
+    ("py:.*", r"(array-like|iterable|class|mapping|generators?|path-like|collection)"),
     # attributes that py-pde's base classes define (SolverBase.info)
     ("py:attr", r"info"),
     # type aliases of third-party packages as they appear in signatures

@@ -219,7 +219,7 @@ class TaskResult:
 
 
 Chain = Generator[Task, TaskResult, None]
-"""A chain of tasks: it yields a task, receives its result, yields the next."""
+"""A chain of tasks, which yields a task, receives its result and yields the next."""
 
 
 def single(task: Task) -> Chain:
