@@ -12,10 +12,10 @@ from pdegran.scenes import (
     GranularScene,
     NoisyFlat,
     SceneBase,
-    base,
     get_scene,
     register_scene,
     registered_scenes,
+    registry,
 )
 
 pytestmark = pytest.mark.slow
@@ -133,4 +133,4 @@ def test_users_register_their_own_scene():
         register_scene(dataclasses.replace(scene, steps=7), replace=True)
         assert get_scene("test-bump").steps == 7
     finally:
-        base._SCENES.pop("test-bump")
+        registry._SCENES.pop("test-bump")
