@@ -8,7 +8,12 @@ import numpy as np
 from pde import ScalarField
 
 from . import paper
-from .core.validation import check_dtype, check_finite_number, check_grid
+from .core.validation import (
+    check_dtype,
+    check_finite_number,
+    check_grid,
+    random_generator,
+)
 
 if TYPE_CHECKING:
     from numpy.typing import DTypeLike
@@ -41,11 +46,7 @@ def noisy_flat(
     check_grid(grid)
     mean = check_finite_number(mean, "mean")
     noise = check_finite_number(noise, "noise", minimum=0)
-    if rng is None:
-        rng = np.random.default_rng(seed)
-    elif seed is not None:
-        msg = "Give seed or rng, not both"
-        raise ValueError(msg)
+    rng = random_generator(seed, rng)
     data = mean + rng.uniform(-noise, noise, size=grid.shape)
     return ScalarField(grid, data, label=label, dtype=check_dtype(dtype))
 

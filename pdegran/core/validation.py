@@ -68,6 +68,26 @@ def check_integer(value: int, name: str, *, minimum: int) -> int:
     return int(value)
 
 
+def random_generator(
+    seed: int | None, rng: np.random.Generator | None
+) -> np.random.Generator:
+    """The generator of a random initial state: `rng`, or a new one from `seed`.
+
+    Args:
+        seed (int, optional): Seed of a new generator
+        rng (:class:`~numpy.random.Generator`, optional): A generator to use instead
+
+    Returns:
+        :class:`~numpy.random.Generator`: the generator
+    """
+    if rng is None:
+        return np.random.default_rng(seed)
+    if seed is not None:
+        msg = "Give seed or rng, not both"
+        raise ValueError(msg)
+    return rng
+
+
 def check_grid(grid) -> float:
     """Check that a model can run on `grid` and return its spacing.
 

@@ -48,7 +48,12 @@ import numpy as np
 from pde import FieldCollection, PDEBase, ScalarField
 
 from ..core.fourier import wavevectors
-from ..core.validation import check_finite_number, check_grid, check_real_field
+from ..core.validation import (
+    check_finite_number,
+    check_grid,
+    check_real_field,
+    random_generator,
+)
 from .base import Onset, PatternModel
 
 if TYPE_CHECKING:
@@ -243,11 +248,7 @@ class OrderParameterPDE(PatternModel, PDEBase):
         check_grid(grid)
         rho0 = check_finite_number(rho0, "rho0", minimum=0)
         noise = check_finite_number(noise, "noise", minimum=0)
-        if rng is None:
-            rng = np.random.default_rng(seed)
-        elif seed is not None:
-            msg = "Give seed or rng, not both"
-            raise ValueError(msg)
+        rng = random_generator(seed, rng)
         fields = [
             ScalarField(grid, noise * rng.standard_normal(grid.shape)),
             ScalarField(grid, noise * rng.standard_normal(grid.shape)),
