@@ -20,6 +20,7 @@ MOVED = {
     "pdegran.scenes.seeds": "pdegran.scenes.initial",
     "pdegran.solver": "pdegran.core.solver",
     "pdegran.storage": "pdegran.core.storage",
+    "pdegran.trackers._series": "pdegran.trackers.base",
     "pdegran.validation": "pdegran.core.validation",
 }
 """dict: old module path -> new module path"""
@@ -30,14 +31,18 @@ class _Alias(importlib.abc.Loader):
 
     def __init__(self, target: str):
         self.target = target
+        self._spec = None
 
     def create_module(self, spec):
         msg = f"{spec.name} moved to {self.target}; import it from there"
         warnings.warn(msg, DeprecationWarning, stacklevel=2)
-        return importlib.import_module(self.target)
+        module = importlib.import_module(self.target)
+        self._spec = module.__spec__  # importlib sets the old path's spec on it
+        return module
 
     def exec_module(self, module) -> None:
-        """Nothing to run: the module was imported at its new place."""
+        """Nothing to run: give the module back its own spec."""
+        module.__spec__ = self._spec
 
 
 class _MovedFinder(importlib.abc.MetaPathFinder):

@@ -9,6 +9,7 @@ import os
 import sys
 from typing import TYPE_CHECKING, NoReturn
 
+from .core.io import WriteError
 from .scenes import get_scene
 from .scenes.listing import scene_details, scene_table
 from .scenes.overrides import parse_assignment, split_overrides
@@ -183,7 +184,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
     except (ValueError, RuntimeError) as err:
         parser.exit(2, f"pdegran: error: {err}\n")
-    except OSError as err:
+    except WriteError as err:
         parser.exit(WRITE_FAILED, f"pdegran: error: {_write_failure(err)}\n")
     except KeyboardInterrupt as err:
         parser.exit(130, f"pdegran: {err or 'interrupted'}; continue with --resume\n")

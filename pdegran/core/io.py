@@ -42,8 +42,12 @@ class DirectoryBusyError(ValueError):
     """Another live process is writing into the output directory."""
 
 
-def write_error(err: BaseException, path: str | Path) -> OSError:
-    """An :class:`OSError` that names `path` and the cause of a failed write.
+class WriteError(OSError):
+    """A write failed (a full disk, a file-size limit); ``filename`` names the file."""
+
+
+def write_error(err: BaseException, path: str | Path) -> WriteError:
+    """A :class:`WriteError` that names `path` and the cause of a failed write.
 
     Python's own errors of a failed ``write`` carry no file name, and HDF5's reach
     h5py as a :class:`RuntimeError` whose message holds ``errno = N``.
@@ -53,14 +57,14 @@ def write_error(err: BaseException, path: str | Path) -> OSError:
         path: The file that was being written
 
     Returns:
-        :class:`OSError`: with ``errno``, ``strerror`` and ``filename`` set
+        :class:`WriteError`: with ``errno``, ``strerror`` and ``filename`` set
     """
     number = getattr(err, "errno", None)
     if number is None:
         found = re.search(r"errno = (\d+)", str(err))
         number = int(found.group(1)) if found else None
     reason = os.strerror(number) if number else str(err)
-    return OSError(number or 0, reason, str(path))
+    return WriteError(number or 0, reason, str(path))
 
 
 @contextlib.contextmanager
@@ -79,6 +83,8 @@ def atomic_file(path: str | Path) -> Iterator[IO[bytes]]:
         with partial.open("wb") as file:
             yield file
         os.replace(partial, path)
+    except WriteError:
+        raise
     except OSError as err:
         raise write_error(err, path) from err
     finally:
@@ -166,6 +172,9 @@ class DirectoryLock:
                     "to finish or stop it first"
                 )
                 raise DirectoryBusyError(msg) from None
+            except BaseException:
+                os.close(fd)
+                raise
         self._fd = fd
 
     def release(self) -> None:
@@ -185,6 +194,7 @@ class DirectoryLock:
 __all__ = [
     "DirectoryBusyError",
     "DirectoryLock",
+    "WriteError",
     "atomic_file",
     "csv_table",
     "json_native",

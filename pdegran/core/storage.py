@@ -24,7 +24,7 @@ from pde import FileStorage
 from pde.storage.base import StorageBase
 from pde.tools.misc import hdf_write_attributes
 
-from .io import write_error
+from .io import WriteError, write_error
 
 if TYPE_CHECKING:
     from collections.abc import Iterator
@@ -107,6 +107,8 @@ class DurableFileStorage(FileStorage):
         """
         try:
             yield
+        except WriteError:
+            raise
         except (OSError, RuntimeError) as err:
             raise write_error(err, self.filename) from err
 

@@ -25,8 +25,11 @@ import pde
 
 from ..core.validation import check_finite_number, check_integer
 from ..trackers import MassTracker
-from .initial import NoisyFlat
+from .initial import FinalStateOf, GaussianBump, NoisyFlat, PatchOf  # noqa: F401
 from .overrides import condition_key, unknown_parameter
+
+# where pdegran 0.2 had them, for scenes written against it
+from .registry import get_scene, register_scene, registered_scenes  # noqa: F401
 
 if TYPE_CHECKING:
     from ..models.base import PatternModel

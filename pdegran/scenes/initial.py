@@ -93,6 +93,13 @@ class FinalStateOf:
         return source.solve(source.prepare(source.initial.make(grid, seed)), steps)
 
 
+def _check_axis(axis: int) -> None:
+    """Refuse an axis of a 2-D grid other than 0 or 1."""
+    if axis not in (0, 1):
+        msg = f"axis must be 0 or 1, not {axis!r}"
+        raise ValueError(msg)
+
+
 @dataclass(frozen=True)
 class PlaneWave:
     """Straight stripes on the paper's noisy layer: a cosine along one axis.
@@ -112,11 +119,11 @@ class PlaneWave:
     noise: float = paper.NOISE
     """float: half-width of the uniform deviations"""
 
+    def __post_init__(self) -> None:
+        _check_axis(self.axis)
+
     def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
         """The density on `grid` for this seed."""
-        if self.axis not in (0, 1):
-            msg = f"axis must be 0 or 1, not {self.axis!r}"
-            raise ValueError(msg)
         layer = initial_state(grid, mean=self.mean, noise=self.noise, seed=seed)
         low, high = grid.axes_bounds[self.axis]
         x = grid.cell_coords[..., self.axis] - low
@@ -145,11 +152,14 @@ class KinkOf:
     axis: int = 0
     """int: the axis the fronts cross"""
 
+    def __post_init__(self) -> None:
+        _check_axis(self.axis)
+
     def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
         """The density on `grid` for this seed."""
         source = get_scene(self.source) if isinstance(self.source, str) else self.source
         steps = source.steps if self.steps is None else self.steps
-        state = source.solve(source.prepare(source.initial.make(grid, seed)), steps)
+        state = FinalStateOf(source, steps).make(grid, seed)
         later = source.make_equation().solve(
             state.copy(), (steps, steps + 1), tracker=None, **source.solve_arguments()
         )

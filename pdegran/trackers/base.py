@@ -47,7 +47,7 @@ class TrackedSeries:
     @property
     def data(self) -> dict[str, np.ndarray]:
         """dict: each recorded quantity as an array, with the key "time" for times"""
-        return {key: np.array(values) for key, values in self._columns.items()}
+        return {key: column(values) for key, values in self._columns.items()}
 
     def to_dict(self) -> dict[str, list]:
         """The recorded values as lists of JSON-native values (nan and inf as None)."""
@@ -67,7 +67,15 @@ class TrackedSeries:
         if path.suffix == ".json":
             write_atomic(path, json.dumps(self.to_dict(), allow_nan=False))
         elif path.suffix == ".npz":
-            write_npz(path, **self.data)
+            data = self.data
+            ragged = sorted(key for key, value in data.items() if value.dtype == object)
+            if ragged:
+                msg = (
+                    f"{', '.join(ragged)} hold lists of varying length, which .npz "
+                    "cannot store without pickles: write a .json file"
+                )
+                raise ValueError(msg)
+            write_npz(path, **data)
         else:
             msg = f"Tracker data can be written to .json or .npz, not {path.name!r}"
             raise ValueError(msg)
@@ -87,6 +95,17 @@ class TrackedSeries:
             self.to_file(self.filename)
 
 
+def column(values: list) -> np.ndarray:
+    """A recorded quantity as an array: of numbers, or of arrays where the values are
+    lists of varying length (e.g. the positions of a varying number of fronts)."""
+    try:
+        return np.array(values)
+    except ValueError:  # ragged lists
+        ragged = np.empty(len(values), dtype=object)
+        ragged[:] = [np.asarray(value) for value in values]
+        return ragged
+
+
 def read_tracker_data(filename: str | Path) -> dict[str, np.ndarray]:
     """Read what :meth:`TrackedSeries.to_file` wrote.
 
@@ -100,7 +119,7 @@ def read_tracker_data(filename: str | Path) -> dict[str, np.ndarray]:
     if path.suffix == ".json":
         data = json.loads(path.read_text())  # None stands for nan or inf
         return {
-            k: np.array([np.nan if v is None else v for v in values])
+            k: column([np.nan if v is None else v for v in values])
             for k, values in data.items()
         }
     if path.suffix == ".npz":

@@ -177,3 +177,20 @@ def test_old_names_remain():
         eq.solve(state, t_range=2, solver="euler", tracker=None)
     op = pdegran.OrderParameterPDE(gamma=2.8, omega=3.0)
     assert op.critical_wavenumber(0.0) == op.critical_wavenumber(rho0=0.0)
+
+
+def test_module_paths_of_0_2_still_work():
+    """0.2's module paths and the names scenes imported from them still import."""
+    import importlib
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        old = importlib.import_module("pdegran.solver")
+        assert pdegran.solver.GranularMapSolver is pdegran.GranularMapSolver
+        from pdegran.scenes.base import GaussianBump, get_scene, register_scene
+
+    assert old.__spec__.name == "pdegran.core.solver"
+    assert get_scene is pdegran.scenes.get_scene
+    assert register_scene is pdegran.scenes.register_scene
+    assert GaussianBump is pdegran.scenes.GaussianBump

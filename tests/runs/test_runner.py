@@ -11,7 +11,7 @@ import numpy as np
 import pde
 import pytest
 
-from pdegran.cli import WRITE_FAILED, main
+from pdegran.cli import main
 
 ARGV = ["hexagons", "--steps", "40", "--size", "32", "--set", "radius=3"]
 ARGV += ["--no-progress"]
@@ -125,9 +125,8 @@ def test_resume_after_failing_before_anything_saved_or_at_the_end(
             patch.setattr(module, name, lambda *a: next(calls, fail)(*a))
         else:
             patch.setattr(module, name, fail)
-        with pytest.raises(SystemExit) as stopped:
+        with pytest.raises(OSError, match=stage):
             run(out)
-        assert stopped.value.code == WRITE_FAILED
     assert (out / "run.json").exists()
     assert not (out / "summary.json").exists()
     run(out, "--resume")

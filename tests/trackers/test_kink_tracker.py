@@ -7,7 +7,7 @@ import pde
 import pytest
 from pde.trackers.base import TrackerCollection
 
-from pdegran.trackers import KinkTracker
+from pdegran.trackers import KinkTracker, read_tracker_data
 
 LENGTH, WAVELENGTH = 128, 12.8
 
@@ -67,3 +67,24 @@ def test_checkpoint_keeps_half_a_pair():
         each.handle(moving_kink(11, 0.0), 11)
     assert resumed.to_dict() == tracker.to_dict()
     assert tracker.to_dict()["count"] == [2]
+
+
+def test_series_of_a_varying_number_of_fronts_read_back(tmp_path):
+    """Where the number of fronts changes, positions are arrays of arrays: in memory,
+    and read back from the .json file; .npz refuses them with a clear message."""
+    tracker = KinkTracker(interrupts=10)
+    info = {"solver": {"time_unit": "collision"}}
+    tracker.initialize(moving_kink(0, 0.0), info)
+    tracker.handle(moving_kink(10, 0.0), 10)
+    tracker.handle(moving_kink(11, 0.0), 11)
+    g = moving_kink(0, 0.0).grid
+    flat = pde.ScalarField(g, 10.0)
+    tracker.handle(flat, 20)
+    tracker.handle(flat, 21)
+    assert [len(p) for p in tracker.data["positions"]] == [2, 0]
+    tracker.to_file(tmp_path / "kink.json")
+    back = read_tracker_data(tmp_path / "kink.json")
+    np.testing.assert_array_equal(back["positions"][0], tracker.data["positions"][0])
+    assert back["positions"][1].size == 0
+    with pytest.raises(ValueError, match="write a .json file"):
+        tracker.to_file(tmp_path / "kink.npz")
