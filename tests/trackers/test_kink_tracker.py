@@ -86,5 +86,5 @@ def test_series_of_a_varying_number_of_fronts_read_back(tmp_path):
     back = read_tracker_data(tmp_path / "kink.json")
     np.testing.assert_array_equal(back["positions"][0], tracker.data["positions"][0])
     assert back["positions"][1].size == 0
-    with pytest.raises(ValueError, match="write a .json file"):
+    with pytest.raises(ValueError, match=r"write a \.json file"):
         tracker.to_file(tmp_path / "kink.npz")
