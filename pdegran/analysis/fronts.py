@@ -68,6 +68,11 @@ def signed_envelope(first, second) -> tuple[np.ndarray, tuple[float, float]]:
         tuple: m on the grid (positive in one temporal phase, negative in the other)
         and the wave vector of the demodulation
     """
+    return _envelope(first, second)[:2]
+
+
+def _envelope(first, second) -> tuple[np.ndarray, tuple, np.ndarray, np.ndarray]:
+    """:func:`signed_envelope`, with the grid's spacing and first cell's coordinate."""
     data, spacing, origin = _field_data(first)
     later = _field_data(second)[0]
     if later.shape != data.shape:
@@ -77,7 +82,7 @@ def signed_envelope(first, second) -> tuple[np.ndarray, tuple[float, float]]:
     alternating -= alternating.mean()
     k = _carrier(alternating, spacing)
     if k is None:
-        return np.zeros_like(data), (0.0, 0.0)
+        return np.zeros_like(data), (0.0, 0.0), spacing, origin
     x = [origin[i] + spacing[i] * np.arange(data.shape[i]) for i in (0, 1)]
     phase = k[0] * x[0][:, None] + k[1] * x[1][None, :]
     demodulated = alternating * np.exp(-1j * phase)
@@ -85,7 +90,7 @@ def signed_envelope(first, second) -> tuple[np.ndarray, tuple[float, float]]:
     local = ndimage.gaussian_filter(demodulated.real, sigma, mode="wrap")
     local = local + 1j * ndimage.gaussian_filter(demodulated.imag, sigma, mode="wrap")
     reference = np.angle(np.sum(local**2)) / 2
-    return np.real(local * np.exp(-1j * reference)), k
+    return np.real(local * np.exp(-1j * reference)), k, spacing, origin
 
 
 def _carrier(alternating: np.ndarray, spacing: np.ndarray) -> tuple | None:
@@ -126,8 +131,7 @@ def find_fronts(first, second, *, axis: int = 0) -> Fronts:
     if axis not in (0, 1):
         msg = f"axis must be 0 or 1, not {axis!r}"
         raise ValueError(msg)
-    envelope, k = signed_envelope(first, second)
-    _, spacing, origin = _field_data(first)
+    envelope, k, spacing, origin = _envelope(first, second)
     profile = envelope.mean(axis=1 - axis)
     amplitude = float(np.abs(profile).max())
     if amplitude == 0:
