@@ -148,6 +148,12 @@ def make_parser() -> argparse.ArgumentParser:
     run.add_argument("--seed", type=_seed, help="seed of the initial noise")
     run.add_argument("--out", default=None, help="output directory (default: SCENE)")
     run.add_argument("--movie", action="store_true", help="also write movie.mp4")
+    run.add_argument(
+        "--write-every-frame",
+        action="store_true",
+        help="write each stored frame and checkpoint when it comes (by default "
+        "writes wait so that each kind takes at most a tenth of the run's time)",
+    )
     _add_shared_options(
         run,
         resume="continue the run in --out from its last checkpoint (same settings)",
@@ -167,6 +173,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _sweep(parser, args)
 
     from .runs import run_scene
+    from .runs.runner import WRITE_SHARE
 
     overrides = dict(args.set)
     for key in ("steps", "size", "seed"):
@@ -181,6 +188,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             progress=not args.no_progress,
             resume=args.resume,
             overwrite=args.overwrite,
+            write_share=None if args.write_every_frame else WRITE_SHARE,
         )
     except (ValueError, RuntimeError) as err:
         parser.exit(2, f"pdegran: error: {err}\n")
@@ -392,22 +400,28 @@ def _sweep(parser: argparse.ArgumentParser, args) -> int:
 def console() -> NoReturn:
     """The ``pdegran`` command: :func:`main`, then exit with its status.
 
-    After a failed write the process ends without Python's shutdown: HDF5 (1.14)
-    crashes while it closes its files at exit after a write that failed, which would
-    turn the status into a segmentation fault. Every file that matters was closed or
-    renamed before.
+    After a failed write the process ends without Python's shutdown, before the
+    error's traceback is freed: HDF5 (1.14) crashes when it frees a file whose write
+    failed (with the traceback that holds it, or at exit), which would turn the
+    status into a segmentation fault. Every file that matters was closed or renamed
+    before.
     """
     try:
         status = main()
     except SystemExit as stop:
         if stop.code != WRITE_FAILED:
             raise
-        status = WRITE_FAILED
+        _exit_at_once(WRITE_FAILED)  # here: leaving the block frees the traceback
     if status == WRITE_FAILED:
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(status)
+        _exit_at_once(status)
     sys.exit(status)
+
+
+def _exit_at_once(status: int) -> NoReturn:
+    """End the process without freeing anything (see :func:`console`)."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
 
 
 if __name__ == "__main__":

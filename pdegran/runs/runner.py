@@ -11,6 +11,7 @@ from pde.trackers.base import TrackerBase
 
 from .._version import __version__
 from ..analysis import classify
+from ..core.budget import WriteBudget
 from ..core.io import json_native
 from ..core.storage import DurableFileStorage
 from ..ffmpeg import matplotlib_ffmpeg
@@ -30,6 +31,10 @@ MOVIE_FRAMES = 100
 """int: about how many frames a movie of one phase has"""
 STORED_FRAMES = 50
 """int: about how many frames the HDF5 trajectory keeps (and checkpoints are saved)"""
+WRITE_SHARE = 0.1
+"""float: largest share of a run's time spent writing frames, and again checkpoints:
+writes wait until the run has computed ten times as long as the last one took, so a
+killed run loses about that much computing, which ``--resume`` redoes"""
 TRAJECTORY = "trajectory.h5"
 """str: the file of the stored frames"""
 MOVIE = "movie.mp4"
@@ -46,6 +51,7 @@ def run_scene(
     progress: bool = True,
     resume: bool = False,
     overwrite: bool = False,
+    write_share: float | None = WRITE_SHARE,
 ) -> dict[str, Any]:
     """Run `scene` and write its results into `out_dir`.
 
@@ -71,6 +77,9 @@ def run_scene(
             (its settings must be the same); a finished one is left as it is, and
             where nothing was saved yet the run starts
         overwrite (bool): Replace the results of an earlier run in `out_dir`
+        write_share (float): Largest share of the run's time spent writing frames,
+            and again checkpoints (:data:`WRITE_SHARE`); None writes each frame and
+            checkpoint when it comes
 
     Returns:
         dict: the summary that ``summary.json`` holds
@@ -89,6 +98,7 @@ def run_scene(
     if resume and overwrite:
         msg = "Give either resume or overwrite, not both"
         raise ValueError(msg)
+    WriteBudget(write_share)  # checked before anything is written
     if make_movie:
         matplotlib_ffmpeg()
     run_dir = RunDirectory(
@@ -104,6 +114,7 @@ def run_scene(
             progress=progress,
             resume=resume,
             overwrite=overwrite,
+            write_share=write_share,
         )
 
 
@@ -114,6 +125,7 @@ def _run(
     make_movie: bool,
     progress: bool,
     resume: bool,
+    write_share: float | None,
     overwrite: bool,
 ) -> dict[str, Any]:
     """:func:`run_scene` in its locked directory."""
@@ -123,7 +135,7 @@ def _run(
         return run_dir.summary()
 
     with run_dir.creating():  # undone if the checks fail: bad input writes nothing
-        run = _SceneRun(scene, run_dir, make_movie=make_movie)
+        run = _SceneRun(scene, run_dir, make_movie=make_movie, write_share=write_share)
         saved = run.checkpoint.resume() if status == "resume" else None
         if saved is None:
             (state, eq), t_start = scene.create(), 0
@@ -154,13 +166,20 @@ def _run(
 class _SceneRun:
     """The trackers of a scene run, and the results written from them."""
 
-    def __init__(self, scene: SceneBase, run_dir: RunDirectory, *, make_movie: bool):
+    def __init__(
+        self,
+        scene: SceneBase,
+        run_dir: RunDirectory,
+        *,
+        make_movie: bool,
+        write_share: float | None,
+    ):
         self.scene, self.run_dir = scene, run_dir
         steps = scene.steps
         interval = max(1, steps // STORED_FRAMES)
         # file storages start afresh unless the checkpoint resumes them
         trajectory = DurableFileStorage(
-            run_dir.path / TRAJECTORY, write_mode="truncate"
+            run_dir.path / TRAJECTORY, write_mode="truncate", max_overhead=write_share
         )
         # a map's phases are its last two states, a continuous model's the final one
         last = max(steps - 1, 0) if scene.discrete_time else steps
@@ -184,6 +203,7 @@ class _SceneRun:
             run_dir.checkpoint,
             saved + [t for t in self.extra if t not in self.unsaved],
             interrupts=[] if self.unsaved else interval,
+            max_overhead=write_share,
         )
 
     @property
@@ -235,6 +255,11 @@ class _SceneRun:
             "mass_drift": float(abs(self.mass.data["drift"]).max()),
             "case2_fraction": info["solver"].get("case2_fraction"),
             "runtime_s": runtime,
+            # py-pde's split of this session's time: the steps against the trackers
+            "profiler": {
+                key: info["controller"]["profiler"].get(key)
+                for key in ("solver", "tracker")
+            },
             "stop_reason": info["controller"]["stop_reason"],
         }
 

@@ -36,6 +36,7 @@ from pde.trackers.base import TrackerBase
 from pde.trackers.interrupts import InterruptsBase
 from pde.trackers.trackers import ConsistencyTracker, PrintTracker, ProgressTracker
 
+from ..core.budget import WriteBudget
 from ..core.io import write_npz
 from ..core.storage import DurableFileStorage
 
@@ -162,6 +163,7 @@ class CheckpointTracker(TrackerBase):
         trackers: Sequence[TrackerDataType] = (),
         *,
         interrupts: InterruptData = 100,
+        max_overhead: float | None = None,
     ):
         """
         Args:
@@ -169,8 +171,14 @@ class CheckpointTracker(TrackerBase):
             trackers (sequence): Trackers (or their names) whose progress is saved;
                 their interrupts are wrapped in :class:`RecordedInterrupts`
             interrupts: When to save, as for py-pde's trackers
+            max_overhead (float): Largest share of the run's time spent saving, in
+                (0, 1]: an interrupt that comes too soon after the last save is
+                passed over (:class:`~pdegran.core.budget.WriteBudget`); None saves
+                at every interrupt. Which interrupts saved does not change a resumed
+                run's results, only how much of it is computed again.
         """
         super().__init__(interrupts=interrupts)
+        self._budget = WriteBudget(max_overhead)
         self.folder = Path(folder)
         self.saved_trackers = [TrackerBase.from_data(t) for t in trackers]
         """list: the trackers whose progress is saved"""
@@ -271,7 +279,9 @@ class CheckpointTracker(TrackerBase):
             self._restore(self._pending)
             self._pending = None  # the checkpoint holds this very moment
             return
-        self._write(field, t)
+        if self._budget.due():
+            with self._budget.spending():
+                self._write(field, t)
 
     def _restore(self, saved: Checkpoint) -> None:
         """Put back the solver's counters and the trackers' progress."""
@@ -315,6 +325,7 @@ class CheckpointTracker(TrackerBase):
         storages = {}
         for key, storage in self._storages():
             if isinstance(storage, DurableFileStorage):
+                storage.commit()  # the length recorded must be in the file
                 storages[key] = {"length": len(storage)}
             else:
                 storages[key] = {"segments": self._save_frames(key, storage, t)}
@@ -420,7 +431,6 @@ def _storages(tracker: TrackerBase) -> list[StorageBase]:
 def _type_name(tracker: TrackerBase) -> str:
     """The qualified class name of a tracker."""
     return f"{type(tracker).__module__}.{type(tracker).__qualname__}"
-
 
 
 def _json_values(info: dict[str, Any]) -> dict[str, Any]:

@@ -43,6 +43,39 @@ def test_file_is_complete_after_every_frame(tmp_path, fields):
     assert not list(tmp_path.glob(".*"))  # no copy is left behind
 
 
+def frames_in(path) -> tuple[np.ndarray, np.ndarray]:
+    """The times and data a file holds, as py-pde reads them."""
+    with pde.FileStorage(path, write_mode="read_only") as reread:
+        return np.array(reread.times), np.array(reread.data)
+
+
+def test_with_max_overhead_frames_wait_and_are_written_together(tmp_path, fields):
+    """Frames that come faster than writing allows wait in memory; commit() writes
+    them, and the finished file equals one written frame by frame."""
+    grouped = DurableFileStorage(tmp_path / "grouped.h5", max_overhead=1e-6)
+    plain = DurableFileStorage(tmp_path / "plain.h5")
+    for storage in (grouped, plain):
+        storage.start_writing(fields[0])
+    for t, field in enumerate(fields[:3]):
+        grouped.append(field, t)
+        plain.append(field, t)
+    assert len(grouped) == 3  # counted, though two wait
+    assert len(frames_in(grouped.filename)[0]) == 1  # the first is due at once
+    grouped.commit()
+    np.testing.assert_array_equal(frames_in(grouped.filename)[0], [0, 1, 2])
+    for t, field in enumerate(fields[3:], 3):
+        grouped.append(field, t)
+        plain.append(field, t)
+    grouped.truncate(4)  # writes what waits first
+    plain.truncate(4)
+    for storage in (grouped, plain):
+        storage.end_writing()
+    (t1, d1), (t2, d2) = frames_in(grouped.filename), frames_in(plain.filename)
+    np.testing.assert_array_equal(t1, [0, 1, 2, 3])
+    np.testing.assert_array_equal(t1, t2)
+    np.testing.assert_array_equal(d1, d2)
+
+
 def test_append_mode_keeps_frames_and_truncate_drops_them(tmp_path, fields):
     """ "append" continues a file (e.g. of a killed run); truncate keeps a prefix."""
     path = tmp_path / "run.h5"

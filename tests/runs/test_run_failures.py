@@ -44,6 +44,7 @@ def results(out) -> tuple[np.ndarray, np.ndarray, dict]:
         times, data = np.array(stored.times), np.array(stored.data)
     summary = json.loads((out / SUMMARY).read_text())
     summary.pop("runtime_s")
+    summary.pop("profiler")
     return times, data, summary
 
 

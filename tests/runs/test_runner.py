@@ -14,7 +14,7 @@ import pytest
 from pdegran.cli import main
 
 ARGV = ["hexagons", "--steps", "40", "--size", "32", "--set", "radius=3"]
-ARGV += ["--no-progress"]
+ARGV += ["--no-progress", "--write-every-frame"]  # kills come at chosen writes
 
 KILLER = """
 import os, signal, sys
@@ -58,6 +58,7 @@ def assert_same_results(out, reference):
     for folder in (out, reference):
         summary = json.loads((folder / "summary.json").read_text())
         assert summary.pop("runtime_s") > 0
+        assert set(summary.pop("profiler")) == {"solver", "tracker"}
         summaries.append(summary)
     assert summaries[0] == summaries[1]
     for name in ("pattern.json", "run.json"):

@@ -38,9 +38,9 @@ def setup():
     )
 
 
-def make_trackers(folder):
+def make_trackers(folder, max_overhead=None):
     """Every kind of tracker and storage a checkpoint saves, at odd intervals."""
-    trajectory = DurableFileStorage(folder / "trajectory.h5")
+    trajectory = DurableFileStorage(folder / "trajectory.h5", max_overhead=max_overhead)
     frames = [DurableFileStorage(folder / f"phase{i}.h5") for i in range(2)]
     return [
         trajectory.tracker(3),
@@ -55,12 +55,15 @@ def make_trackers(folder):
     ]
 
 
-def run(setup, folder, *, kill_at=None):
-    """Run (or resume) with checkpoints every 5 steps; stop at `kill_at`."""
+def run(setup, folder, *, kill_at=None, budgets=(None, None)):
+    """Run (or resume) with checkpoints every 5 steps; stop at `kill_at`; `budgets`:
+    the max_overhead of the trajectory and of the checkpoints."""
     state, eq = setup
     folder.mkdir(exist_ok=True)
-    trackers = make_trackers(folder)
-    checkpoint = CheckpointTracker(folder / "checkpoint", trackers, interrupts=5)
+    trackers = make_trackers(folder, budgets[0])
+    checkpoint = CheckpointTracker(
+        folder / "checkpoint", trackers, interrupts=5, max_overhead=budgets[1]
+    )
     saved = checkpoint.resume()
     t_start = 0 if saved is None else saved.t
     state = state if saved is None else saved.state
@@ -104,6 +107,27 @@ def test_resumed_run_equals_unbroken_run(setup, unbroken, tmp_path, kill_at):
         run(setup, tmp_path, kill_at=kill_at)
     result, info, trackers, saved = run(setup, tmp_path)
     assert saved.t == 5 * (kill_at // 5)  # the last checkpoint before the kill
+    assert_equal_runs((result, info, trackers), unbroken)
+
+
+@pytest.mark.parametrize(
+    ("budgets", "saved_at"), [((1e-9, None), 30), ((None, 1e-9), 0)]
+)
+def test_writes_within_a_time_budget_resume_as_an_unbroken_run(
+    setup, unbroken, tmp_path, budgets, saved_at
+):
+    """Frames that wait in memory are written before a checkpoint records them;
+    checkpoints passed over only make the resumed run start earlier."""
+    with pytest.raises(Killed):
+        run(setup, tmp_path, kill_at=33, budgets=budgets)
+    result, info, trackers, saved = run(setup, tmp_path, budgets=budgets)
+    assert saved.t == saved_at
+    assert_equal_runs((result, info, trackers), unbroken)
+
+
+def assert_equal_runs(run, unbroken):
+    """The final state, the solver's counters and what every tracker recorded."""
+    result, info, trackers = run
     np.testing.assert_array_equal(result.data, unbroken[0].data)
     for key in ("steps", "case2_fraction"):
         assert info["solver"][key] == unbroken[1]["solver"][key]

@@ -184,6 +184,30 @@ def test_mobility_tracker_by_name_uses_solver_info(small_state):
     assert tracker.data["case2_fraction"][-1] > 0.85  # squares
 
 
+@pytest.mark.parametrize("stop_at", [None, 17])
+def test_mobility_from_the_solver_equals_mobility_measured(small_state, stop_at):
+    """At every collision the tracker takes the solver's count of the step it takes
+    next: the same series as measured by the tracker itself, also for a run another
+    tracker stops, where the last step measured is never taken."""
+    eq = pdegran.GranularPDE(conditions=HEXAGONS, radius=4)
+    from_solver, measured = MobilityTracker(), MobilityTracker(eq=eq)
+    trackers = [from_solver, measured]
+    if stop_at is not None:
+
+        def stop(state, t):
+            if t >= stop_at:
+                raise StopIteration
+
+        trackers.append(pde.CallbackTracker(stop, interrupts=1))
+    eq.solve(small_state, t_range=30, tracker=trackers)
+    expected = 31 if stop_at is None else stop_at + 1
+    np.testing.assert_array_equal(from_solver.times, np.arange(expected))
+    np.testing.assert_array_equal(from_solver.times, measured.times)
+    np.testing.assert_array_equal(
+        from_solver.data["case2_fraction"], measured.data["case2_fraction"]
+    )
+
+
 def test_mobility_tracker_follows_alternating_conditions(small_state):
     """In a hexagon run the Case-2 fraction alternates with the condition."""
     eq = pdegran.GranularPDE(conditions=HEXAGONS, radius=4)

@@ -27,7 +27,7 @@ def _empty_spectrum_impl(shape, density):
 
 
 @nb.njit(cache=True)
-def diffuse_spectral(density, factor):
+def diffuse_spectral(density, factor, threads):
     """Multiply the real FFT of `density` by `factor` and transform back, in place.
 
     Args:
@@ -35,12 +35,14 @@ def diffuse_spectral(density, factor):
             overwritten
         factor: exp(-D t_d k^2) on the real-FFT grid, of shape (n0, n1 // 2 + 1) and
             the density's type
+        threads: Number of threads of the transforms (DUCC0 shares the lines out,
+            so the result is the same for any number)
     """
     n0, n1 = density.shape
     spectrum = _empty_spectrum(factor.shape, density)
     axes = np.arange(2)
-    rocket_fft.r2c(density, spectrum, axes, True, 1.0, 1)
+    rocket_fft.r2c(density, spectrum, axes, True, 1.0, threads)
     for i in range(factor.shape[0]):
         for j in range(factor.shape[1]):
             spectrum[i, j] *= factor[i, j]
-    rocket_fft.c2r(spectrum, density, axes, False, 1.0 / (n0 * n1), 1)
+    rocket_fft.c2r(spectrum, density, axes, False, 1.0 / (n0 * n1), threads)

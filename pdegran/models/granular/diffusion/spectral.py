@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from abc import abstractmethod
 
+import numba as nb
 import numpy as np
 
 from ....core.fourier import wavenumbers_squared
@@ -40,7 +41,7 @@ class FourierDiffusion(DiffusionMethod):
 
     def __call__(self, density: np.ndarray) -> None:
         """Diffuse `density` in place (compiled transforms, in the density's type)."""
-        diffuse_spectral(density, self._factor)
+        diffuse_spectral(density, self._factor, nb.get_num_threads())
 
 
 class SpectralDiffusion(FourierDiffusion):
