@@ -218,7 +218,10 @@ The defaults are the paper's Fig. 4 at 128^2: seven epsilon values from -3 to 3,
 from 0.1 to 12 in steps of 0.1, at most 300 collisions per point, R = 6, D t_d = 3.65,
 c = 0.7. For each epsilon the up ramp starts each alpha from fresh noise until a
 pattern forms, then carries it on; the down ramp carries the top pattern down until it
-is flat. Negative ranges need '=': --eps=-3:3:7.
+is flat. By default (--refine) the onset from noise is found by a coarse scan and a
+bisection on the alpha grid, assuming the state from noise is flat below it: the flat
+points in between are not run (fewer rows in points.csv), every other point is the
+dense scan's; --no-refine runs every point. Negative ranges need '=': --eps=-3:3:7.
 
 parameters (--set KEY=VALUE, repeatable):
   radius=6 diffusion=3.65 c=0.7 spacing=1 mean=10 noise=0.001 settle_rtol=0.001
@@ -311,6 +314,13 @@ def _add_sweep_parser(sub) -> None:
     sweep.add_argument(
         "--seed", type=_seed, default=0, help="seed of the sweep (default: 0)"
     )
+    sweep.add_argument(
+        "--refine",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="find each onset from noise by a coarse scan and bisection instead of "
+        "running every flat point (default); --no-refine: the dense scan",
+    )
     _add_shared_options(
         sweep,
         resume="continue the sweep in --out",
@@ -332,6 +342,7 @@ def _sweep_spec(args):
         steps=args.steps,
         size=args.size,
         seed=args.seed,
+        refine=args.refine,
         **settings,
     )
 
@@ -342,6 +353,7 @@ SWEEP_OPTIONS = {
     "steps": "--steps",
     "size": "--size",
     "seed": "--seed",
+    "refine": "--refine",
 }
 """dict: the :class:`~pdegran.sweeps.SweepSpec` fields that options of their own set"""
 

@@ -44,6 +44,10 @@ def _kind_grids(
         ended = np.flatnonzero(down[:, i] == flat)
         if len(ended):
             down[: ended[-1], i] = flat
+        # below the first pattern, a refined sweep's skipped points are flat
+        onset = np.flatnonzero(up[:, i] > flat)
+        below = up[: onset[0] if len(onset) else shape[0], i]
+        below[below < 0] = flat
     return up, down
 
 

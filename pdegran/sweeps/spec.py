@@ -167,6 +167,11 @@ class SweepSpec:
     """bool: whether the up ramp carries a pattern on to the next alpha (the paper's
     protocol); False starts every up point from fresh noise, so that each kind is the
     one selected from the flat state"""
+    refine: bool = True
+    """bool: find each onset from fresh noise by a coarse scan and a bisection on the
+    alpha grid instead of running every flat point (docs/guide/sweeps.md says what it
+    assumes); False is the dense scan. A ``sweep.json`` without this setting (those
+    of pdegran 0.2) holds a dense scan"""
 
     def __post_init__(self) -> None:
         epsilons = tuple(
@@ -201,10 +206,12 @@ class SweepSpec:
                 getattr(self, name), name, minimum=minimum, strict=strict
             )
             object.__setattr__(self, name, value)
-        if self.carry_up not in (True, False):  # 0 and 1 are fine
-            msg = f"carry_up must be true or false (1 or 0), not {self.carry_up!r}"
-            raise ValueError(msg)
-        object.__setattr__(self, "carry_up", bool(self.carry_up))
+        for name in ("carry_up", "refine"):
+            value = getattr(self, name)
+            if value not in (True, False):  # 0 and 1 are fine
+                msg = f"{name} must be true or false (1 or 0), not {value!r}"
+                raise ValueError(msg)
+            object.__setattr__(self, name, bool(value))
         templates = check_templates(self.conditions)
         object.__setattr__(self, "conditions", templates)
         if self.steps % len(templates):
@@ -264,17 +271,21 @@ class SweepSpec:
 
     # --- files -----------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
-        """The settings as JSON-native values."""
+        """The settings as JSON-native values; a dense scan leaves ``refine`` out, so
+        that its ``sweep.json`` is the one pdegran 0.2 wrote."""
         values = dataclasses.asdict(self)
         values["epsilons"] = list(self.epsilons)
         values["alphas"] = list(self.alphas)
         values["conditions"] = [dict(t) for t in self.conditions]
+        if not self.refine:
+            del values["refine"]
         return values
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> SweepSpec:
-        """The sweep described by :meth:`to_dict`'s output."""
-        values = dict(values)
+        """The sweep described by :meth:`to_dict`'s output (without ``refine``: a
+        dense scan)."""
+        values = {"refine": False} | dict(values)
         for key in ("epsilons", "alphas", "conditions"):
             values[key] = tuple(values[key])
         return cls(**values)

@@ -5,6 +5,7 @@ Layout (the formats are part of the interface, docs/guide/sweeps.md)::
     sweep.json                   settings (SweepSpec.to_dict()) and a format number
     points/up-e00-a0003.json     record of the up ramp's point (epsilon 0, alpha 3)
     points/up-e00-a0003.npy      its final state, for every state carried on
+    points/noise-e00-a0015.json  a refined sweep's up point from fresh noise
     points.csv                   one row per point
     transitions.csv              onset, extinction and changes of kind
     phase_diagram.png            the figure
@@ -43,9 +44,15 @@ class SweepDirectoryError(ValueError):
     """The output directory holds something the sweep must not overwrite."""
 
 
-def point_key(direction: str, eps_index: int, alpha_index: int) -> str:
-    """str: the key of a point in the store (``up-e00-a0003``)"""
-    return f"{direction}-e{eps_index:02d}-a{alpha_index:04d}"
+NOISE = "noise"
+"""str: the key prefix of a refined sweep's up points from fresh noise (a dense scan
+stores every up point as ``up``)"""
+
+
+def point_key(prefix: str, eps_index: int, alpha_index: int) -> str:
+    """str: the key of a point in the store (``up-e00-a0003``): `prefix` is its
+    direction, or :data:`NOISE`"""
+    return f"{prefix}-e{eps_index:02d}-a{alpha_index:04d}"
 
 
 def _settings(spec: SweepSpec) -> dict[str, Any]:
@@ -158,10 +165,11 @@ class SweepStore:
         self.points.write(key, result["record"], state)
 
     def read_point(
-        self, direction: str, eps_index: int, alpha_index: int, *, state: bool = False
+        self, prefix: str, eps_index: int, alpha_index: int, *, state: bool = False
     ) -> dict[str, Any] | None:
-        """A finished point (``{"record": ..., "state": ...}``), or None."""
-        key = point_key(direction, eps_index, alpha_index)
+        """A finished point (``{"record": ..., "state": ...}``), or None; `prefix` is
+        as in :func:`point_key`."""
+        key = point_key(prefix, eps_index, alpha_index)
         record = self.points.read(key)
         if record is None:
             return None
@@ -176,12 +184,29 @@ class SweepStore:
         result = []
         n = len(self.spec.alphas)
         for i in range(len(self.spec.epsilons)):
-            for direction in DIRECTIONS:
+            if self.spec.refine:
+                result += self._refined_up(i)
+            for direction in ("down",) if self.spec.refine else DIRECTIONS:
                 order = range(n) if direction == "up" else range(n - 1, -1, -1)
                 for j in order:
                     point = self.read_point(direction, i, j)
                     if point is not None:
                         result.append(point["record"])
+        return result
+
+    def _refined_up(self, eps_index: int) -> list[dict[str, Any]]:
+        """The up ramp of a refined sweep as the dense scan would have run it: at
+        each alpha the point from fresh noise after a flat point (or none), else the
+        one carried on (:func:`~pdegran.sweeps.point.ramp_point`'s rule); the probes
+        from noise above the onset, where the ramp carries a pattern, are left
+        out, and the flat points the onset search skipped are missing."""
+        result, carried = [], False
+        for j in range(len(self.spec.alphas)):
+            prefix = "up" if carried and self.spec.carry_up else NOISE
+            point = self.read_point(prefix, eps_index, j)
+            if point is not None:
+                result.append(point["record"])
+                carried = point["record"]["kind"] != "flat"
         return result
 
     # --- tables and figure --------------------------------------------------------

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 from tqdm.auto import tqdm
 
 from .point import ramp_point
-from .store import SweepStore, point_key
+from .store import NOISE, SweepStore, point_key
 from .tasks import (
     WORKER_ENV,
     Chain,
@@ -63,6 +63,11 @@ class SweepResult:
     """float: seconds this call took"""
 
 
+COARSE_STRIDE = 16
+"""int: alpha indices between the probes of a refined sweep's coarse scan for the
+onset from noise (then a bisection halves the last interval)"""
+
+
 def _keeps_state(record: dict[str, Any], spec: SweepSpec, alpha_index: int) -> bool:
     """Whether a point's state is carried on: patterns, and the up ramp's top."""
     top = record["direction"] == "up" and alpha_index == len(spec.alphas) - 1
@@ -70,11 +75,18 @@ def _keeps_state(record: dict[str, Any], spec: SweepSpec, alpha_index: int) -> b
 
 
 def _point(
-    spec: SweepSpec, direction: str, i: int, j: int, previous: TaskResult | None
+    spec: SweepSpec,
+    direction: str,
+    i: int,
+    j: int,
+    previous: TaskResult | None,
+    *,
+    key: str | None = None,
 ) -> Task:
-    """The task of the point (direction, epsilon index i, alpha index j)."""
+    """The task of the point (direction, epsilon index i, alpha index j), stored
+    under `key` (default: the point's key on its ramp)."""
     return Task(
-        key=point_key(direction, i, j),
+        key=key or point_key(direction, i, j),
         function=ramp_point,
         args=(spec.to_dict(), spec.epsilons[i], spec.alphas[j], direction, previous),
         array="state",
@@ -82,14 +94,11 @@ def _point(
     )
 
 
-def _ramps(spec: SweepSpec, i: int, ended: list[int]) -> Chain:
-    """The chain of epsilon `i`: the up ramp, then the down ramp from its top, which
-    ends after its first flat point (the number of points it skips goes to
-    `ended`)."""
+def _down(spec: SweepSpec, i: int, top: TaskResult, ended: list[int]) -> Chain:
+    """The down ramp of epsilon `i` from the up ramp's `top`, which ends after its
+    first flat point (the number of points it skips goes to `ended`)."""
     n = len(spec.alphas)
-    previous = None
-    for j in range(n):
-        previous = yield _point(spec, "up", i, j, previous)
+    previous = top
     for k, j in enumerate(range(n - 1, -1, -1)):
         previous = yield _point(spec, "down", i, j, previous)
         if previous.record["kind"] == "flat":
@@ -97,16 +106,70 @@ def _ramps(spec: SweepSpec, i: int, ended: list[int]) -> Chain:
             return
 
 
-def _missing(store: SweepStore) -> int:
-    """The number of points without a record (those after the end of a down ramp
-    included: the chains take them off the count)."""
-    spec = store.spec
-    return sum(
-        not store.point_path(direction, i, j).is_file()
-        for direction in ("up", "down")
-        for i in range(len(spec.epsilons))
-        for j in range(len(spec.alphas))
+def _ramps(spec: SweepSpec, i: int, ended: list[int]) -> Chain:
+    """The chain of epsilon `i`, dense: the up ramp, then the down ramp from its
+    top."""
+    previous = None
+    for j in range(len(spec.alphas)):
+        previous = yield _point(spec, "up", i, j, previous)
+    yield from _down(spec, i, previous, ended)
+
+
+def _noise(spec: SweepSpec, i: int, j: int) -> Task:
+    """The up point at alpha index `j` from fresh noise: stored as ``noise-...``,
+    since it does not depend on the ramp before it."""
+    return _point(spec, "up", i, j, None, key=point_key(NOISE, i, j))
+
+
+def _onset_search(spec: SweepSpec, i: int, found: dict[int, TaskResult]) -> Chain:
+    """The up ramp's points from fresh noise that bracket the onset: every
+    :data:`COARSE_STRIDE`-th alpha until one is patterned (or the top is reached),
+    then a bisection of the last interval down to neighbouring alphas. Each result
+    goes into `found` by alpha index."""
+    n = len(spec.alphas)
+    flat, patterned = -1, None  # -1: below the range
+    while patterned is None and flat < n - 1:
+        j = min(flat + COARSE_STRIDE, n - 1)
+        found[j] = yield _noise(spec, i, j)
+        if found[j].record["kind"] == "flat":
+            flat = j
+        else:
+            patterned = j
+    while patterned is not None and patterned - flat > 1:
+        j = (flat + patterned) // 2
+        found[j] = yield _noise(spec, i, j)
+        if found[j].record["kind"] == "flat":
+            flat = j
+        else:
+            patterned = j
+
+
+def _refined_ramps(spec: SweepSpec, i: int, ended: list[int]) -> Chain:
+    """The chain of epsilon `i`, refined: the onset from noise by
+    :func:`_onset_search` (the flat points below it that it did not run are assumed
+    flat), then the up ramp from the onset on and the down ramp as in the dense
+    scan. Points from fresh noise are stored as ``noise-...`` and those carried as
+    ``up-...``, so each key is one computation whichever path reaches it."""
+    n = len(spec.alphas)
+    found: dict[int, TaskResult] = {}
+    yield from _onset_search(spec, i, found)
+    onset = min(
+        (j for j, r in found.items() if r.record["kind"] != "flat"), default=n - 1
     )
+    ended.append(onset + 1 - len(found))  # skipped flat points, less the extra probes
+    previous = found[onset]
+    for j in range(onset + 1, n):
+        fresh = previous.record["kind"] == "flat" or not spec.carry_up
+        task = _noise(spec, i, j) if fresh else _point(spec, "up", i, j, previous)
+        previous = yield task
+    yield from _down(spec, i, previous, ended)
+
+
+def _missing(store: SweepStore) -> int:
+    """The number of points of the dense scan not yet finished (the chains take
+    those they skip off the count)."""
+    spec = store.spec
+    return 2 * len(spec.epsilons) * len(spec.alphas) - len(store.points.keys())
 
 
 def run_sweep(
@@ -159,7 +222,8 @@ def run_sweep(
                 bar.update()
 
         bar.set_description("sweep")
-        chains = [_ramps(spec, i, ended) for i in range(len(spec.epsilons))]
+        ramps = _refined_ramps if spec.refine else _ramps
+        chains = [ramps(spec, i, ended) for i in range(len(spec.epsilons))]
         computed = drive(chains, store.points, get_client, on_result=count)
         count()
         bar.refresh()
