@@ -5,14 +5,12 @@ from __future__ import annotations
 import csv
 import json
 import signal
-import subprocess
-import sys
 
 import pytest
 
 from pdegran.cli import main
 
-# a tiny sweep: 32^2 (R = 4), two epsilons, five alphas, 60 steps per point
+# a tiny dense sweep: 32^2 (R = 4), two epsilons, five alphas, 60 steps per point
 TINY = [
     "--eps=-2:2:2",
     "--alpha=2:10:2",
@@ -23,6 +21,7 @@ TINY = [
     "--set",
     "radius=4",
     "--no-progress",
+    "--no-refine",  # the tests below count the points of the dense scan
 ]
 RESULTS = ("points.csv", "transitions.csv")
 
@@ -115,37 +114,16 @@ def test_finished_sweep_resumed_simulates_nothing(finished, dask_client, capsys)
         assert (finished / name).read_bytes() == text
 
 
-KILLER = """
-import os, pathlib, signal, sys
-from pdegran.cli import main
-
-count, replace, records = int(sys.argv[1]), os.replace, []
-
-
-def replace_then_die(src, dst):
-    replace(src, dst)
-    dst = pathlib.Path(dst)
-    if dst.parent.name == "points" and dst.suffix == ".json":
-        records.append(dst)
-        if len(records) == count:  # the count-th point is written: die
-            os.kill(os.getpid(), signal.SIGKILL)
-
-
-os.replace = replace_then_die
-sys.exit(main(sys.argv[2:]))
-"""
-
-
-def test_sigkilled_sweep_resumes_to_the_same_tables(finished, dask_client, tmp_path):
+def test_sigkilled_sweep_resumes_to_the_same_tables(
+    finished, dask_client, tmp_path, killed_cli
+):
     """Killed with SIGKILL just after its third point is written, then resumed:
     byte-identical CSV files, and the points finished before the kill are not
     recomputed."""
     out = tmp_path / "killed"
     address = dask_client.scheduler.address
     argv = ["sweep", *TINY, "--out", str(out), "--scheduler", address]
-    killed = subprocess.run(
-        [sys.executable, "-c", KILLER, "3", *argv], capture_output=True, timeout=300
-    )
+    killed = killed_cli(3, argv)
     assert killed.returncode == -signal.SIGKILL, killed.stderr.decode()[-2000:]
     done = {p: p.stat().st_mtime_ns for p in out.glob("points/*.json")}
     assert len(done) == 3

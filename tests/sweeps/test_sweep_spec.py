@@ -75,3 +75,18 @@ def test_settings_round_trip_and_alternating_conditions():
     assert [(cond.alpha, cond.epsilon) for cond in eq.conditions] == [(2, -3), (2, 3)]
     assert eq.conditions[1].c == 0.9
     assert spec.period == 2
+
+
+def test_refine_is_stored_only_when_on():
+    """A dense scan's settings are those of 0.2 (no ``refine``), and settings without
+    it read back as a dense scan; 0 and 1 are fine, other values are refused."""
+    refined = SweepSpec(epsilons=(0,), alphas=(1, 2))
+    dense = SweepSpec(epsilons=(0,), alphas=(1, 2), refine=0)
+    assert refined.refine
+    assert dense.refine is False
+    assert "refine" not in dense.to_dict()
+    assert refined.to_dict()["refine"] is True
+    for spec in (refined, dense):
+        assert SweepSpec.from_dict(spec.to_dict()) == spec
+    with pytest.raises(ValueError, match="refine must be true or false"):
+        SweepSpec(epsilons=(0,), alphas=(1,), refine="yes")
