@@ -37,6 +37,7 @@ side open)::
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import os
 import resource
@@ -166,7 +167,14 @@ def compare(args) -> None:
     if args.v020:
         variants["0.2.0"] = (Path(args.v020).resolve(), [])
     step = float(args.alpha.split(":")[2])
-    with tempfile.TemporaryDirectory() as tmp:
+    folder = (
+        contextlib.nullcontext(tempfile.mkdtemp(dir=args.keep))
+        if args.keep
+        else tempfile.TemporaryDirectory()
+    )
+    with folder as tmp:
+        if args.keep:
+            print(f"the sweeps go to {tmp} (kept)")
         launcher = Path(tmp) / "pdegran_command.py"
         launcher.write_text(LAUNCHER)
         tiny = ["--eps=-3:3:2", "--alpha=1:3:1", "--steps=10", "--size=32"]
@@ -233,6 +241,7 @@ def main() -> None:
         "--compare", action="store_true", help="refined, dense (and 0.2.0) commands"
     )
     parser.add_argument("--v020", metavar="DIR", help="a checkout of pdegran 0.2.0")
+    parser.add_argument("--keep", metavar="DIR", help="--compare: keep the sweeps here")
     args = parser.parse_args()
     if args.compare:
         compare(args)

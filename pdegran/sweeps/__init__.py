@@ -8,7 +8,8 @@ module                    what it holds
 ``transitions``           :func:`find_transitions` on point records
 ``store``                 the output directory (atomic files, resume, CSV tables)
 ``plot``                  :func:`phase_diagram` in the style of Fig. 4
-``sweep``                 :func:`run_sweep` on Dask
+``sweep``                 :func:`run_sweep` on Dask, dense or refined (the onset
+                          from noise by bisection)
 ``tasks``                 the resumable task store and driver of the sweeps and the
                           studies (:class:`TaskStore`, :func:`drive`), the cluster
                           (:func:`local_cluster`, :func:`connect`)

@@ -90,7 +90,8 @@ def phase_diagram(
     """Transition points against epsilon, regions colored by pattern (Fig. 4).
 
     Each epsilon's column shows the kind on the up ramp in its left half and on the
-    down ramp in its right half (below the end of a down ramp, flat); cells where
+    down ramp in its right half (below the end of a down ramp, flat, and so are the
+    flat up points below the onset that a refined sweep did not run); cells where
     the up ramp is flat and the down ramp patterned (the hysteresis band) are
     hatched. Closed squares mark the onset (transition from flat, at the first
     patterned alpha), open squares the extinction (transition from patterns, at the

@@ -5,6 +5,11 @@ previous point of its ramp, so the points of one epsilon form a chain (the up ra
 then the down ramp from the up ramp's top) and the chains of all epsilons run side by
 side on :func:`~pdegran.sweeps.tasks.drive`. The client writes each point into the
 output directory as it comes back; the workers need no shared file system.
+
+A refined sweep (``SweepSpec.refine``, the default) runs the points of an up ramp
+that start from fresh noise as a search for the onset (a coarse scan, then a
+bisection, on the alpha grid) and the rest of the chain as the dense scan does
+(docs/guide/sweeps.md states what that assumes).
 """
 
 from __future__ import annotations
@@ -209,7 +214,7 @@ def run_sweep(
     store = SweepStore(out, spec)
     store.check(resume=resume, overwrite=overwrite)
     store.open(overwrite=overwrite)
-    ended: list[int] = []  # points skipped by the down ramps that ended
+    ended: list[int] = []  # points the chains will not run (down ramps' ends, searches)
     with (
         tqdm(total=_missing(store), disable=not progress, unit="point") as bar,
         connect(client, scheduler=scheduler, workers=workers) as get_client,

@@ -235,3 +235,21 @@ def test_refined_sweeps_have_the_transitions_of_the_dense_scan(
     assert any(t["alpha_high"] == "" for t in transitions)  # open sides
     assert_like_dense(refined, dense, 0.5)
     assert_dense_points(refined, dense)
+
+
+def test_phase_diagram_draws_skipped_points_below_the_onset_flat():
+    """The up points a refined sweep skipped below the onset are drawn flat; above
+    the onset and on the down ramp nothing is filled in."""
+    from pdegran.sweeps.plot import KIND_COLORS, _kind_grids
+
+    spec = SweepSpec(epsilons=(0,), alphas=(1, 2, 3, 4, 5, 6))
+    up = {2.0: "flat", 4.0: "flat", 5.0: "squares"}  # 1 and 3 skipped, 6 not run
+    records = [
+        {"epsilon": 0.0, "alpha": alpha, "direction": "up", "kind": kind}
+        for alpha, kind in up.items()
+    ]
+    kinds = list(KIND_COLORS)
+    grid_up, grid_down = _kind_grids(records, spec)
+    flat, squares = kinds.index("flat"), kinds.index("squares")
+    assert grid_up[:, 0].tolist() == [flat, flat, flat, flat, squares, -1]
+    assert grid_down[:, 0].tolist() == [-1] * 6
