@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import logging
 import os
 import sys
 from typing import TYPE_CHECKING, NoReturn
@@ -62,6 +63,11 @@ def _assignment(text: str) -> tuple[str, float | int | str]:
 WRITE_FAILED = 74
 """int: the exit status when a write fails during a run (BSD's EX_IOERR); 2 is kept
 for bad arguments and for an output directory found unwritable before the run"""
+
+
+CLUSTER_LOST = 75
+"""int: the exit status when a sweep loses its Dask cluster (BSD's EX_TEMPFAIL): the
+scheduler went away or cannot be reached, or a point killed every worker it ran on"""
 
 
 def _write_failure(err: OSError) -> str:
@@ -357,23 +363,34 @@ def sweep_settable() -> frozenset[str]:
 
 def _sweep(parser: argparse.ArgumentParser, args) -> int:
     """Run the ``sweep`` subcommand."""
-    from .sweeps import SweepDirectoryError, SweepStore, run_sweep
+    import distributed  # its import sets the levels of its loggers
 
+    from .sweeps import ClusterError, SweepStore, run_sweep
+
+    # a lost scheduler is reported in one line below, not by the client's traceback
+    logging.getLogger(distributed.client.__name__).setLevel(logging.CRITICAL)
     try:
         spec = _sweep_spec(args)
         spec.check()
-        SweepStore(args.out, spec).check(resume=args.resume, overwrite=args.overwrite)
-    except (ValueError, SweepDirectoryError) as err:
+        with SweepStore(args.out, spec).locked():  # one writer, before any check
+            result = run_sweep(
+                spec,
+                args.out,
+                scheduler=args.scheduler,
+                workers=args.workers,
+                resume=args.resume,
+                overwrite=args.overwrite,
+                progress=not args.no_progress,
+            )
+    except ValueError as err:  # a SweepDirectoryError or DirectoryBusyError too
         parser.exit(2, f"pdegran: error: {err}\n")
-    result = run_sweep(
-        spec,
-        args.out,
-        scheduler=args.scheduler,
-        workers=args.workers,
-        resume=args.resume,
-        overwrite=args.overwrite,
-        progress=not args.no_progress,
-    )
+    except WriteError as err:
+        parser.exit(WRITE_FAILED, f"pdegran: error: {_write_failure(err)}\n")
+    except ClusterError as err:
+        line = f"{err}; the finished points are kept, continue with --resume"
+        parser.exit(CLUSTER_LOST, f"pdegran: error: {line}\n")
+    except KeyboardInterrupt:
+        parser.exit(130, "pdegran: interrupted; continue with --resume\n")
     for t in result.transitions:
         if t.alpha_low is None:
             where = f"below alpha {t.alpha_high:g} (not within the range)"

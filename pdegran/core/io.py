@@ -34,9 +34,10 @@ except ImportError:  # not on Windows: no lock
     fcntl = None
 
 if TYPE_CHECKING:
-    from collections.abc import Iterator
+    from collections.abc import Iterable, Iterator
 
 _logger = logging.getLogger(__name__)
+
 
 class DirectoryBusyError(ValueError):
     """Another live process is writing into the output directory."""
@@ -191,6 +192,48 @@ class DirectoryLock:
         self.release()
 
 
+@contextlib.contextmanager
+def locked_directory(folder: str | Path) -> Iterator[list[Path]]:
+    """Create an output directory if needed and hold its :class:`DirectoryLock`.
+
+    Args:
+        folder (str or :class:`~pathlib.Path`): The output directory
+
+    Yields:
+        list of :class:`~pathlib.Path`: the folders this call created, innermost
+        first (so that a caller can remove them again if its work fails)
+
+    Raises:
+        ValueError: if the output is not a directory or cannot be created
+        DirectoryBusyError: if another live process writes into the directory
+    """
+    path = Path(folder)
+    if path.exists() and not path.is_dir():
+        msg = f"The output {path} is not a directory"
+        raise ValueError(msg)
+    created = [p for p in (path, *path.parents) if not p.exists()]
+    lock = DirectoryLock(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        lock.acquire()
+    except OSError as err:
+        remove_empty_folders(created)
+        reason = err.strerror or str(err)
+        msg = f"Cannot create or write the output directory {path}: {reason}"
+        raise ValueError(msg) from None
+    try:
+        yield created
+    finally:
+        lock.release()
+
+
+def remove_empty_folders(folders: Iterable[Path]) -> None:
+    """Remove those of `folders` that are empty, in the order given."""
+    for folder in folders:
+        with contextlib.suppress(OSError):
+            folder.rmdir()
+
+
 __all__ = [
     "DirectoryBusyError",
     "DirectoryLock",
@@ -198,6 +241,8 @@ __all__ = [
     "atomic_file",
     "csv_table",
     "json_native",
+    "locked_directory",
+    "remove_empty_folders",
     "write_atomic",
     "write_error",
     "write_json",

@@ -15,7 +15,7 @@ import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..core.io import DirectoryLock, write_json
+from ..core.io import locked_directory, remove_empty_folders, write_json
 from ..trackers.checkpoint import STATE
 
 if TYPE_CHECKING:
@@ -119,23 +119,9 @@ class RunDirectory:
             ValueError: if the output is not a directory or cannot be created
             DirectoryBusyError: if another live process writes into the directory
         """
-        if self.path.exists() and not self.path.is_dir():
-            msg = f"The output {self.path} is not a directory"
-            raise ValueError(msg)
-        self._created = [p for p in (self.path, *self.path.parents) if not p.exists()]
-        try:
-            self.path.mkdir(parents=True, exist_ok=True)
-            lock = DirectoryLock(self.path)
-            lock.acquire()
-        except OSError as err:
-            _remove_folders(self._created)
-            reason = err.strerror or str(err)
-            msg = f"Cannot create or write the output directory {self.path}: {reason}"
-            raise ValueError(msg) from None
-        try:
+        with locked_directory(self.path) as created:
+            self._created = created
             yield
-        finally:
-            lock.release()
 
     @contextlib.contextmanager
     def creating(self) -> Iterator[None]:
@@ -153,14 +139,14 @@ class RunDirectory:
             with tempfile.TemporaryFile(dir=self.path / CHECKPOINTS):
                 pass
         except OSError as err:
-            _remove_folders(made)
+            remove_empty_folders(made)
             reason = err.strerror or str(err)
             msg = f"Cannot create or write the output directory {self.path}: {reason}"
             raise ValueError(msg) from None
         try:
             yield
         except BaseException:
-            _remove_folders(made)
+            remove_empty_folders(made)
             raise
 
     def start(self) -> None:
@@ -187,14 +173,6 @@ class RunDirectory:
     def summary(self) -> dict[str, Any]:
         """The summary of a finished run."""
         return json.loads((self.path / SUMMARY).read_text())
-
-
-
-def _remove_folders(folders: Sequence[Path]) -> None:
-    """Remove the folders that are empty, innermost first."""
-    for folder in folders:
-        with contextlib.suppress(OSError):
-            folder.rmdir()
 
 
 def _flat(value: Any, prefix: str = "") -> dict[str, Any]:

@@ -28,6 +28,7 @@ from .store import SweepDirectoryError, SweepStore
 from .sweep import SweepResult, run_sweep
 from .tasks import (
     Chain,
+    ClusterError,
     Task,
     TaskResult,
     TaskStore,
@@ -41,6 +42,7 @@ from .transitions import Transition, find_transitions
 
 __all__ = [
     "Chain",
+    "ClusterError",
     "SweepDirectoryError",
     "SweepResult",
     "SweepSpec",

@@ -17,18 +17,26 @@ point counts as finished once its record exists, and its state is written before
 
 from __future__ import annotations
 
+import contextlib
 import io
 import json
 import shutil
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..core.io import csv_table, write_atomic
+from ..core.io import (
+    csv_table,
+    locked_directory,
+    remove_empty_folders,
+    write_atomic,
+)
 from .point import DIRECTIONS, RECORD_FIELDS
 from .tasks import TaskStore
 from .transitions import Transition, find_transitions
 
 if TYPE_CHECKING:
+    from collections.abc import Iterator
+
     from .spec import SweepSpec
 
 FORMAT = 1
@@ -68,6 +76,28 @@ class SweepStore:
         """:class:`~pdegran.sweeps.tasks.TaskStore`: the finished points"""
 
     # --- the directory as a whole ----------------------------------------------
+    @contextlib.contextmanager
+    def locked(self) -> Iterator[None]:
+        """Create the directory if needed and hold its lock while the block runs.
+
+        One process writes a sweep's directory at a time: another one that asks for
+        the lock while this one holds it is refused at once, also when it resumes
+        or overwrites; the lock of a process that died is free
+        (:class:`~pdegran.core.io.DirectoryLock`). Folders created here are removed
+        again if the block fails while they are empty.
+
+        Raises:
+            ValueError: if the output is not a directory or cannot be created
+            DirectoryBusyError: if another live process writes into the directory
+                (a :class:`ValueError`)
+        """
+        with locked_directory(self.path) as created:
+            try:
+                yield
+            except BaseException:
+                remove_empty_folders(created)
+                raise
+
     def holds_sweep(self) -> bool:
         """bool: whether the directory holds the settings of a sweep"""
         return (self.path / SETTINGS_FILE).is_file()

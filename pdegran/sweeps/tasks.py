@@ -54,6 +54,17 @@ if TYPE_CHECKING:
 
 _logger = logging.getLogger(__name__)
 
+
+class ClusterError(RuntimeError):
+    """The Dask cluster was lost or cannot be reached; the finished tasks are kept.
+
+    Raised by :func:`drive` when the scheduler goes away (its connection is lost,
+    the futures are cancelled) or a task killed every worker that ran it (Dask's
+    :class:`~distributed.KilledWorker`), and when the scheduler cannot be reached.
+    A worker that dies once is not an error: Dask runs its tasks again elsewhere.
+    """
+
+
 TASK_THREADS = 1
 """int: numba threads per task (parallelism is across tasks)"""
 
@@ -286,8 +297,8 @@ class _Driver:
 
     def collect(self, future) -> None:
         """Write a task that came back, then advance the chains waiting for it."""
-        result = future.result()
         key = self.keys.pop(future.key)
+        result = _result(future, key)
         for i, (chain, task) in enumerate(self.waiting.pop(key)):
             record = task.labels | result["record"]
             array = result.get(task.array) if task.array else None
@@ -299,6 +310,27 @@ class _Driver:
                     self.on_result(task, record)
             done = TaskResult(key, record, name=task.array, array=array, future=future)
             self.advance(chain, done)
+
+
+def _result(future: distributed.Future, key: str) -> dict[str, Any]:
+    """The result of the task `key`; a lost cluster raises a :class:`ClusterError`."""
+    from distributed import KilledWorker
+    from distributed.client import FutureCancelledError
+    from distributed.comm import CommClosedError
+
+    lost = f"lost the connection to the Dask scheduler while task {key} ran"
+    try:
+        return future.result()
+    except CommClosedError as err:  # the scheduler died while it sent the result
+        raise ClusterError(lost) from err
+    except FutureCancelledError as err:
+        if err.reason != "scheduler-connection-lost":
+            lost = f"the Dask cluster cancelled task {key} ({err.reason})"
+        raise ClusterError(lost) from err
+    except KilledWorker as err:
+        msg = f"task {key} ran on {err.allowed_failures + 1} Dask workers and all "
+        msg += f"of them died (the last one {err.last_worker.address})"
+        raise ClusterError(msg) from err
 
 
 def drive(
@@ -367,6 +399,17 @@ def local_cluster(workers: int | None = None) -> distributed.LocalCluster:
     )
 
 
+def _scheduler_client(address: str) -> distributed.Client:
+    """A client of the scheduler at `address`, or a :class:`ClusterError`."""
+    from distributed import Client
+
+    try:
+        return Client(address)
+    except (OSError, ValueError) as err:  # unreachable, or not an address
+        msg = f"cannot reach the Dask scheduler at {address}: {err}"
+        raise ClusterError(msg) from err
+
+
 @contextlib.contextmanager
 def connect(
     client: distributed.Client | None = None,
@@ -396,10 +439,11 @@ def connect(
         if not started:
             from distributed import Client
 
-            cluster = local_cluster(workers) if scheduler is None else None
-            if cluster is not None:
-                started.append(cluster)
-            started.insert(0, Client(cluster if cluster is not None else scheduler))
+            if scheduler is None:
+                started.append(local_cluster(workers))
+                started.insert(0, Client(started[0]))
+            else:
+                started.insert(0, _scheduler_client(scheduler))
         return started[0]
 
     try:
