@@ -4,9 +4,12 @@ Every file pdegran writes for a run or a sweep goes through :func:`atomic_file`:
 content is written to a hidden file beside the target (named after the writing
 process, so two processes never share one) and renamed over the target when it is
 complete. A rename is atomic, so a reader, or a run resumed after a kill, sees the old
-file or the new one, never half of one. A write that fails (a full disk, a file-size
-limit) raises an :class:`OSError` that names the target (:func:`write_error`) and
-leaves the target as it was.
+file or the new one, never half of one. What a crash of the machine may still damage
+(nothing is synced to disk) is found by checksums written inside the files
+(:func:`write_npz` with ``checksum``, :func:`read_npz`, :func:`json_digest`), which
+raise a :class:`DamagedFileError` naming the file. A write that fails (a full disk,
+a file-size limit) raises an :class:`OSError` that names the target
+(:func:`write_error`) and leaves the target as it was.
 
 An output directory is written by one process at a time: :class:`DirectoryLock` holds
 an advisory lock (``flock``) on it, which the kernel releases when the process ends,
@@ -17,6 +20,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import hashlib
 import io
 import json
 import logging
@@ -45,6 +49,19 @@ class DirectoryBusyError(ValueError):
 
 class WriteError(OSError):
     """A write failed (a full disk, a file-size limit); ``filename`` names the file."""
+
+
+class DamagedFileError(ValueError):
+    """A file is truncated or corrupted: it does not hold what its checksum says."""
+
+    def __init__(self, path: str | Path, reason: str):
+        """
+        Args:
+            path (str or :class:`~pathlib.Path`): The damaged file
+            reason (str): What is wrong with it
+        """
+        super().__init__(f"{path} is damaged ({reason})")
+        self.path = Path(path)
 
 
 def write_error(err: BaseException, path: str | Path) -> WriteError:
@@ -103,10 +120,68 @@ def write_json(path: str | Path, data: Any, *, indent: int | None = 2) -> None:
     write_atomic(path, json.dumps(data, indent=indent, allow_nan=False))
 
 
-def write_npz(path: str | Path, **arrays: np.ndarray) -> None:
-    """Write arrays to an ``.npz`` archive through :func:`atomic_file`."""
+def write_npz(path: str | Path, *, checksum: bool = False, **arrays: np.ndarray):
+    """Write arrays to an ``.npz`` archive through :func:`atomic_file`.
+
+    Args:
+        path (str or :class:`~pathlib.Path`): The archive
+        checksum (bool): Whether to add the :func:`array_digest` of the arrays as
+            the entry ``sha256``, which :func:`read_npz` checks
+        **arrays: The arrays, by name
+    """
+    if checksum:
+        arrays = {**arrays, CHECKSUM: np.array(array_digest(arrays))}
     with atomic_file(path) as file:
         np.savez(file, **arrays)
+
+
+CHECKSUM = "sha256"
+"""str: the entry of an archive (and the key of a JSON record) holding its checksum"""
+
+
+def array_digest(arrays: dict[str, np.ndarray]) -> str:
+    """The SHA-256 (hex) of named arrays: names, types, shapes and values."""
+    digest = hashlib.sha256()
+    for name in sorted(arrays):
+        array = np.ascontiguousarray(arrays[name])
+        digest.update(f"{name}:{array.dtype.str}:{array.shape};".encode())
+        digest.update(array.tobytes())
+    return digest.hexdigest()
+
+
+def read_npz(path: str | Path) -> dict[str, np.ndarray]:
+    """The arrays of an archive :func:`write_npz` wrote with its checksum.
+
+    Args:
+        path (str or :class:`~pathlib.Path`): The archive
+
+    Returns:
+        dict: the arrays by name, the checksum removed
+
+    Raises:
+        DamagedFileError: if the archive cannot be read, lacks its checksum or holds
+            other arrays than it says
+        FileNotFoundError: if there is no such file
+    """
+    try:
+        with np.load(path, allow_pickle=False) as archive:
+            arrays = {key: archive[key] for key in archive.files}
+    except FileNotFoundError:
+        raise
+    except Exception as err:  # any damage: zip, header or data
+        raise DamagedFileError(path, f"{type(err).__name__}: {err}") from None
+    stored = arrays.pop(CHECKSUM, None)
+    if stored is None:
+        raise DamagedFileError(path, "no checksum")
+    if str(stored) != array_digest(arrays):
+        raise DamagedFileError(path, "its checksum does not match its content")
+    return arrays
+
+
+def json_digest(value: Any) -> str:
+    """The SHA-256 (hex) of JSON values, written canonically (sorted keys)."""
+    text = json.dumps(value, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 def json_native(value: Any) -> Any:
@@ -235,13 +310,18 @@ def remove_empty_folders(folders: Iterable[Path]) -> None:
 
 
 __all__ = [
+    "CHECKSUM",
+    "DamagedFileError",
     "DirectoryBusyError",
     "DirectoryLock",
     "WriteError",
+    "array_digest",
     "atomic_file",
     "csv_table",
+    "json_digest",
     "json_native",
     "locked_directory",
+    "read_npz",
     "remove_empty_folders",
     "write_atomic",
     "write_error",

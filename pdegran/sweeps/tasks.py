@@ -8,7 +8,9 @@ each finished task in a folder, under a string key::
     <key>.json    its record: a task counts as finished once this file exists
 
 Every file goes through :func:`~pdegran.core.io.write_atomic`, so a client killed
-at any moment (even with SIGKILL) leaves whole files only.
+at any moment (even with SIGKILL) leaves whole files only. The record also holds the
+SHA-256 of itself and of the array (the entry ``"sha256"``, left out when it is read):
+a file that a crash of the machine damaged is found, and its task runs again.
 
 :func:`drive` runs *chains*: generators that yield a :class:`Task` and receive its
 :class:`TaskResult` before they yield the next one (a ramp of a sweep, a bisection,
@@ -35,6 +37,7 @@ pool's size, so that compiling works, and the task still runs on one thread.
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import io
 import json
 import logging
@@ -47,7 +50,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..core.io import write_atomic
+from ..core.io import CHECKSUM, DamagedFileError, json_digest, write_atomic
 
 if TYPE_CHECKING:
     import distributed
@@ -119,19 +122,61 @@ class TaskStore:
         return self.record_path(key).is_file()
 
     def read(self, key: str) -> dict[str, Any] | None:
-        """The record of a finished task, or None."""
+        """The record of a finished task, or None (also where it is damaged).
+
+        A record (or the array it lists) that does not match its checksum is damaged,
+        by a crash of the machine for instance: it is logged and the task counts as
+        not finished, so that it is run again and written anew.
+        """
         path = self.record_path(key)
-        return json.loads(path.read_text()) if path.is_file() else None
+        if not path.is_file():
+            return None
+        try:
+            return self._checked(path)
+        except DamagedFileError as err:
+            _logger.warning("%s: the task %s is run again", err, key)
+            return None
+
+    def _checked(self, path: Path) -> dict[str, Any]:
+        """The record in `path`, checked against its checksums (a record without
+        them, as pdegran 0.2 wrote, counts as damaged: its task runs again)."""
+        try:
+            record = json.loads(path.read_bytes())
+        except ValueError as err:  # UnicodeDecodeError too
+            raise DamagedFileError(path, str(err)) from None
+        if not isinstance(record, dict):
+            raise DamagedFileError(path, "not a record")
+        sums = record.pop(CHECKSUM, None)
+        if not isinstance(sums, dict) or sums.get("record") != json_digest(record):
+            raise DamagedFileError(path, "its checksum does not match its content")
+        if "array" in sums:
+            array = path.with_suffix(".npy")
+            try:
+                content = array.read_bytes()
+            except FileNotFoundError:
+                raise DamagedFileError(array, "missing") from None
+            if hashlib.sha256(content).hexdigest() != sums["array"]:
+                reason = "its checksum in the record does not match its content"
+                raise DamagedFileError(array, reason)
+        return record
 
     def read_array(self, key: str) -> np.ndarray | None:
         """The array kept with a task, or None."""
         path = self.record_path(key).with_suffix(".npy")
-        return np.load(path, allow_pickle=False) if path.is_file() else None
+        if not path.is_file():
+            return None
+        try:
+            return np.load(path, allow_pickle=False)
+        except (OSError, ValueError, EOFError) as err:
+            raise DamagedFileError(path, str(err)) from None
 
     def write(
         self, key: str, record: dict[str, Any], array: np.ndarray | None = None
     ) -> None:
         """Write a finished task: its array (if given), then its record.
+
+        The record holds the checksums of both (under ``"sha256"``), which
+        :meth:`read` checks.
 
         Args:
             key (str): The task's key (a file name without suffix)
@@ -140,11 +185,13 @@ class TaskStore:
         """
         self.path.mkdir(parents=True, exist_ok=True)
         path = self.record_path(key)
+        sums = {"record": json_digest(record)}
         if array is not None:
             buffer = io.BytesIO()
             np.save(buffer, np.asarray(array), allow_pickle=False)
+            sums["array"] = hashlib.sha256(buffer.getvalue()).hexdigest()
             write_atomic(path.with_suffix(".npy"), buffer.getvalue())
-        text = json.dumps(record, indent=1, allow_nan=False)
+        text = json.dumps({**record, CHECKSUM: sums}, indent=1, allow_nan=False)
         write_atomic(path, text.encode())
 
     def keys(self) -> list[str]:
@@ -152,8 +199,8 @@ class TaskStore:
         return sorted(p.stem for p in self.path.glob("*.json"))
 
     def records(self) -> list[dict[str, Any]]:
-        """The records of all finished tasks, sorted by key."""
-        return [self.read(key) for key in self.keys()]
+        """The records of all finished tasks, sorted by key (damaged ones left out)."""
+        return [record for key in self.keys() if (record := self.read(key))]
 
 
 # --- tasks and chains ---------------------------------------------------------------

@@ -7,16 +7,19 @@ from __future__ import annotations
 import json
 import os
 import resource
+import shutil
 import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from pdegran.cli import CLUSTER_LOST, WRITE_FAILED, main
 from pdegran.core.io import DirectoryLock
+from pdegran.sweeps import TaskStore
 
 # a tiny sweep: 24^2 (R = 3), two epsilons, five alphas, 60 steps per point; the
 # patterns at eps = -2 carry states on, so points keep arrays (.npy)
@@ -34,12 +37,18 @@ def sweep_files(out: Path) -> dict[str, bytes]:
 
 
 @pytest.fixture(scope="module")
-def undisturbed(tmp_path_factory, dask_client):
-    """The files of the tiny sweep, run without interruption."""
+def undisturbed_sweep(tmp_path_factory, dask_client) -> Path:
+    """The tiny sweep, run without interruption."""
     out = tmp_path_factory.mktemp("undisturbed") / "tiny"
     argv = ["sweep", *TINY, "--out", str(out)]
     assert main([*argv, "--scheduler", dask_client.scheduler.address]) == 0
-    return sweep_files(out)
+    return out
+
+
+@pytest.fixture(scope="module")
+def undisturbed(undisturbed_sweep) -> dict[str, bytes]:
+    """The files of the undisturbed tiny sweep."""
+    return sweep_files(undisturbed_sweep)
 
 
 def sweep_process(out: Path, address: str, *extra: str, **kwargs) -> subprocess.Popen:
@@ -265,3 +274,67 @@ def test_a_second_sweep_writer_is_refused_and_a_killed_ones_lock_is_taken_over(
     argv = ["sweep", *TINY, "--out", str(out), "--overwrite", "--scheduler", address]
     assert main(argv) == 0  # and the next sweep takes the directory over
     assert json.loads((out / "sweep.json").read_text())["sweep"]["alphas"][-1] == 10
+
+
+def damage(path: Path, rng: np.random.Generator, how: str) -> None:
+    """Cut `path` at a random byte offset, or flip the bits of one random byte."""
+    content = bytearray(path.read_bytes())
+    offset = int(rng.integers(len(content)))
+    if how == "cut":
+        del content[offset:]
+    else:
+        content[offset] ^= int(rng.integers(1, 256))
+    path.write_bytes(bytes(content))
+
+
+def test_task_store_finds_any_cut_or_flipped_byte(tmp_path, rng):
+    """A record or array cut at any offset or with any byte flipped is damaged: the
+    task counts as not finished (it runs again); never an exception, never other
+    values (a flip that turns JSON's white space into other white space leaves the
+    record as it was)."""
+    store = TaskStore(tmp_path)
+    record = {"alpha": 2.5, "kind": "squares", "steps": 60, "settled": True}
+    array = rng.random((4, 4))
+    store.write("good", record, array)
+    assert store.read("good") == record
+    np.testing.assert_array_equal(store.read_array("good"), array)
+    for suffix in (".json", ".npy"):
+        path = store.record_path("good").with_suffix(suffix)
+        intact = path.read_bytes()
+        for offset in {0, len(intact) - 1, *rng.integers(len(intact), size=30)}:
+            path.write_bytes(intact[:offset])
+            assert store.read("good") is None
+        for _ in range(50):
+            damage(path, rng, "flip")
+            assert store.read("good") in (None, record)
+            if suffix == ".npy":  # its checksum is of the file's bytes
+                assert store.read("good") is None
+            path.write_bytes(intact)
+    legacy = store.record_path("legacy")  # pdegran 0.2: no checksum, run again
+    legacy.write_text(json.dumps(record))
+    assert store.read("legacy") is None
+    assert store.keys() == ["good", "legacy"]
+    assert store.records() == [record]
+
+
+@pytest.mark.slow
+def test_damaged_points_are_computed_again_on_resume(
+    undisturbed_sweep, undisturbed, dask_client, tmp_path, rng, capsys
+):
+    """Records and states of a finished sweep cut or flipped at random offsets:
+    --resume computes those points again (their neighbours are kept) and ends with
+    the undisturbed sweep's files."""
+    out = tmp_path / "damaged"
+    shutil.copytree(undisturbed_sweep, out)
+    (out / "points.csv").unlink()
+    states = sorted((out / "points").glob("*.npy"))
+    plain = sorted((out / "points").glob("*.json"))
+    damaged = [states[1], states[-1], plain[0], plain[5]]
+    for path, how in zip(damaged, ["cut", "flip", "cut", "flip"], strict=True):
+        damage(path, rng, how)
+    argv = ["sweep", *TINY, "--out", str(out), "--resume"]
+    capsys.readouterr()
+    assert main([*argv, "--scheduler", dask_client.scheduler.address]) == 0
+    computed = int(capsys.readouterr().out.split("\n")[-2].split()[0])
+    assert 4 <= computed < len(plain) // 2
+    assert sweep_files(out) == undisturbed
