@@ -62,6 +62,7 @@ class DamagedFileError(ValueError):
         """
         super().__init__(f"{path} is damaged ({reason})")
         self.path = Path(path)
+        self.reason = reason
 
 
 def write_error(err: BaseException, path: str | Path) -> WriteError:

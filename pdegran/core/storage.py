@@ -13,6 +13,7 @@ before; a file left half-written by a kill has another name and is never read.
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import shutil
 import zlib
@@ -24,7 +25,7 @@ from pde import FileStorage
 from pde.storage.base import StorageBase
 from pde.tools.misc import hdf_write_attributes
 
-from .io import WriteError, write_error
+from .io import DamagedFileError, WriteError, write_error
 
 if TYPE_CHECKING:
     from collections.abc import Iterator
@@ -79,6 +80,7 @@ class DurableFileStorage(FileStorage):
         )
         self.close()  # FileStorage opened an existing file for reading
         self._length = 0
+        self._digests: list[bytes] = []  # of each frame, while writing
         self._behind: list[tuple[Any, float]] | None = None  # what the spare lacks
         self._direct = self._deflate = False  # how frames are written: _start_spare
 
@@ -181,7 +183,9 @@ class DurableFileStorage(FileStorage):
         keep = self.write_mode == "append" and self.filename.is_file()
         if keep:
             self._length = len(self)  # reads the file's info and data shape
+            self._digests = self._read_digests(self._length)
         else:
+            self._digests = []
             self._data_shape = self._dtype = None  # a new file may hold other data
         StorageBase.start_writing(self, field, info)  # checks the data shape
         if info:
@@ -222,6 +226,7 @@ class DurableFileStorage(FileStorage):
             msg = f"Writing not initialized. Call `{type(self).__name__}.start_writing`"
             raise RuntimeError(msg)
         frame = (self._encode(data), float(time))
+        digest = _frame_digest(np.asarray(data, dtype=self.dtype), time)
         if self._behind is None:  # no hard links: write a copy of the file
             with self._replacing() as hdf:
                 self._write_frames(hdf, [frame], self._length)
@@ -240,6 +245,47 @@ class DurableFileStorage(FileStorage):
             if self._behind is not None:
                 self._behind = [frame]
         self._length += 1
+        self._digests.append(digest)
+
+    def digest(self, length: int) -> str:
+        """The SHA-256 (hex) of the first `length` frames written, their times
+        included (:meth:`file_digest` is the same read from the file).
+
+        Args:
+            length (int): The number of frames, at most those written
+        """
+        if not self._is_writing or length > len(self._digests):
+            msg = f"{self.filename}: {length} frames were not written in this session"
+            raise ValueError(msg)
+        return hashlib.sha256(b"".join(self._digests[:length])).hexdigest()
+
+    def file_digest(self, length: int) -> str:
+        """The :meth:`digest` of the first `length` frames, read from the file.
+
+        Raises:
+            DamagedFileError: if the file cannot be read or holds fewer frames
+        """
+        return hashlib.sha256(b"".join(self._read_digests(length))).hexdigest()
+
+    def _read_digests(self, length: int) -> list[bytes]:
+        """The digest of each of the first `length` frames of the file."""
+        import h5py
+
+        self.close()
+        try:
+            with h5py.File(self.filename, "r") as hdf:
+                data, times = hdf["data"], hdf["times"]
+                stored = min(len(data), len(times))
+                if stored < length:
+                    reason = f"{stored} frames, fewer than the {length} recorded"
+                    raise DamagedFileError(self.filename, reason)
+                return [_frame_digest(data[n], times[n]) for n in range(length)]
+        except DamagedFileError:
+            raise
+        except Exception as err:  # any damage: HDF5's metadata, chunks, filters
+            raise DamagedFileError(
+                self.filename, f"{type(err).__name__}: {err}"
+            ) from None
 
     def _swap(self) -> None:
         """Rename the spare over the file; the old file becomes the spare."""
@@ -271,6 +317,7 @@ class DurableFileStorage(FileStorage):
                 hdf[name].resize(length, axis=0)
             self.info["data_length"] = length
         self._length = length
+        del self._digests[length:]
         if self._is_writing:
             self._start_spare()
 
@@ -289,7 +336,15 @@ class DurableFileStorage(FileStorage):
         self.filename.unlink(missing_ok=True)
         self._remove_beside()
         self._length = 0
+        self._digests = []
         StorageBase.clear(self, clear_data_shape=clear_data_shape)
+
+
+def _frame_digest(data: np.ndarray, time: float) -> bytes:
+    """The SHA-256 of a frame as stored: its time (float64) and its values."""
+    digest = hashlib.sha256(np.float64(time).tobytes())
+    digest.update(np.ascontiguousarray(data).tobytes())
+    return digest.digest()
 
 
 __all__ = ["DurableFileStorage"]

@@ -15,8 +15,13 @@ import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..core.io import locked_directory, remove_empty_folders, write_json
-from ..trackers.checkpoint import STATE
+from ..core.io import (
+    DamagedFileError,
+    locked_directory,
+    remove_empty_folders,
+    write_json,
+)
+from ..trackers.checkpoint import saved_checkpoints
 
 if TYPE_CHECKING:
     from collections.abc import Iterator, Sequence
@@ -104,8 +109,7 @@ class RunDirectory:
             raise ValueError(msg)
         if (self.path / SUMMARY).is_file():
             return "complete"
-        saved = (self.checkpoint / STATE).is_file()
-        return "resume" if saved else "new"
+        return "resume" if saved_checkpoints(self.checkpoint) else "new"
 
     @contextlib.contextmanager
     def locked(self) -> Iterator[None]:
@@ -171,8 +175,18 @@ class RunDirectory:
         shutil.rmtree(self.path / CHECKPOINTS, ignore_errors=True)
 
     def summary(self) -> dict[str, Any]:
-        """The summary of a finished run."""
-        return json.loads((self.path / SUMMARY).read_text())
+        """The summary of a finished run.
+
+        Raises:
+            DamagedFileError: if ``summary.json`` cannot be read (a
+                :class:`ValueError` that names it)
+        """
+        path = self.path / SUMMARY
+        try:
+            return json.loads(path.read_bytes())
+        except ValueError as err:  # UnicodeDecodeError too
+            reason = f"{err}; replace the run with --overwrite"
+            raise DamagedFileError(path, reason) from None
 
 
 def _flat(value: Any, prefix: str = "") -> dict[str, Any]:

@@ -23,6 +23,8 @@ how many.
 from __future__ import annotations
 
 import json
+import logging
+import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,8 +38,10 @@ from pde.trackers.base import TrackerBase
 from pde.trackers.interrupts import InterruptsBase
 from pde.trackers.trackers import ConsistencyTracker, PrintTracker, ProgressTracker
 
-from ..core.io import write_npz
+from ..core.io import DamagedFileError, read_npz, write_npz
 from ..core.storage import DurableFileStorage
+
+_logger = logging.getLogger(__name__)
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -46,12 +50,14 @@ if TYPE_CHECKING:
     from pde.trackers.base import InfoDict, TrackerDataType
     from pde.trackers.interrupts import InterruptData
 
-FORMAT = 1
-"""int: version of the checkpoint file's layout"""
+FORMAT = 2
+"""int: version of the checkpoint file's layout (2: with checksums)"""
 STATELESS_TRACKERS = (ProgressTracker, ConsistencyTracker, PrintTracker)
 """tuple: py-pde trackers that keep nothing a resumed run needs"""
 STATE = "state.npz"
 """str: the file in a checkpoint folder that holds the state and lists the rest"""
+PREVIOUS = "previous.npz"
+"""str: the checkpoint before the last one, taken where the last one is damaged"""
 
 
 class RecordedInterrupts(InterruptsBase):
@@ -186,6 +192,7 @@ class CheckpointTracker(TrackerBase):
             tracker.interrupt = RecordedInterrupts(interrupt)
         self._segments: dict[str, list[list]] = {}  # saved frames of memory storages
         self._pending: Checkpoint | None = None
+        self._frames: dict[str, tuple] = {}  # saved frames read by resume()
         self._runtime_before = 0.0
         self._started = time.perf_counter()
         self._info: dict[str, Any] = {}
@@ -212,36 +219,45 @@ class CheckpointTracker(TrackerBase):
         """Prepare the trackers to continue from the checkpoint, if there is one.
 
         Call it before ``solve``, then continue from ``(saved.t, t_end)`` with
-        ``saved.state``. File storages switch to appending; a file that holds fewer
-        frames than recorded is refused.
+        ``saved.state``. Every file the checkpoint needs is checked against the
+        checksums it recorded (its own, the saved frames', those of the frames of
+        file storages); where the last checkpoint is damaged (by a crash of the
+        machine, say) or needs a damaged file, the one before it is taken. File
+        storages drop the frames after the checkpoint and switch to appending.
 
         Returns:
             :class:`Checkpoint`: what was saved, or None when nothing was saved yet
+
+        Raises:
+            DamagedFileError: if no saved checkpoint is intact (a
+                :class:`ValueError` that names the damaged file)
+            ValueError: if the checkpoint saved other trackers
         """
-        if not (self.folder / STATE).is_file():
-            return None
-        saved = read_checkpoint(self.folder)
-        kinds = [entry["type"] for entry in saved.trackers]
-        if kinds != [_type_name(tracker) for tracker in self.saved_trackers]:
-            msg = f"{self.folder} saved other trackers: {', '.join(kinds) or 'none'}"
-            raise ValueError(msg)
-        self._segments = {}
+        damaged: list[DamagedFileError] = []
+        for path in saved_checkpoints(self.folder):
+            try:
+                saved, frames = self._checked(path)
+            except DamagedFileError as err:
+                damaged.append(err)
+                continue
+            for err in damaged:  # passed over: not to be taken again
+                _logger.warning("%s: resuming from the checkpoint before", err)
+                err.path.unlink(missing_ok=True)
+            break
+        else:
+            if not damaged:
+                return None
+            if len(damaged) == 1:
+                raise damaged[0]
+            others = "; ".join(str(err) for err in damaged[1:])
+            raise DamagedFileError(damaged[0].path, f"{damaged[0].reason}; {others}")
+        self._segments, self._frames = {}, frames
         for key, storage in self._storages():
             entry = saved.storages[key]
             if isinstance(storage, DurableFileStorage):
-                stored = len(storage) if storage.filename.is_file() else 0
-                if stored < entry["length"]:
-                    msg = f"{storage.filename} holds {stored} frames, fewer than the "
-                    msg += f"{entry['length']} the checkpoint recorded"
-                    raise ValueError(msg)
+                storage.truncate(entry["length"])  # the frames after the checkpoint
                 storage.write_mode = "append"  # starting to write keeps its frames
             else:
-                missing = [
-                    n for *_, n in entry["segments"] if not (self.folder / n).is_file()
-                ]
-                if missing:
-                    msg = f"{self.folder} lacks the saved frames {', '.join(missing)}"
-                    raise ValueError(msg)
                 self._segments[key] = entry["segments"]
         self._remove_unlisted()
         for tracker, entry in zip(self.saved_trackers, saved.trackers, strict=True):
@@ -249,6 +265,35 @@ class CheckpointTracker(TrackerBase):
         self._pending = saved
         self._runtime_before = saved.runtime
         return saved
+
+    def _checked(self, path: Path) -> tuple[Checkpoint, dict[str, tuple]]:
+        """The checkpoint in `path` and its saved frames, every file checked.
+
+        Raises:
+            DamagedFileError: naming the first damaged file it needs
+            ValueError: if it saved other trackers
+        """
+        saved = read_checkpoint(self.folder, name=path.name)
+        kinds = [entry["type"] for entry in saved.trackers]
+        if kinds != [_type_name(tracker) for tracker in self.saved_trackers]:
+            msg = f"{self.folder} saved other trackers: {', '.join(kinds) or 'none'}"
+            raise ValueError(msg)
+        frames = {}
+        for key, storage in self._storages():
+            entry = saved.storages[key]
+            if isinstance(storage, DurableFileStorage):
+                if storage.file_digest(entry["length"]) != entry["sha256"]:
+                    reason = f"its first {entry['length']} frames are not those the "
+                    reason += f"checkpoint {path.name} recorded"
+                    raise DamagedFileError(storage.filename, reason)
+            else:
+                for *_, name in entry["segments"]:
+                    try:
+                        arrays = read_npz(self.folder / name)
+                    except FileNotFoundError:
+                        raise DamagedFileError(self.folder / name, "missing") from None
+                    frames[name] = (arrays["times"], arrays["data"])
+        return saved, frames
 
     def initialize(self, field: FieldBase, info: InfoDict | None = None) -> float:
         """Start timing; a resumed run handles this tracker first, at its start."""
@@ -278,20 +323,13 @@ class CheckpointTracker(TrackerBase):
         self._info.get("solver", {}).update(saved.solver)
         for key, storage in self._storages():
             entry = saved.storages[key]
-            if isinstance(storage, DurableFileStorage):
-                storage.truncate(entry["length"])
-            else:
-                frames = [self._read_frames(name) for _, _, name in entry["segments"]]
+            if not isinstance(storage, DurableFileStorage):  # file storages: resume
+                frames = [self._frames.pop(name) for _, _, name in entry["segments"]]
                 storage.times = [float(t) for times, _ in frames for t in times]
                 storage.data = [frame for _, data in frames for frame in data]
         for tracker, entry in zip(self.saved_trackers, saved.trackers, strict=True):
             if hasattr(tracker, "restore_state"):
                 tracker.restore_state(entry["state"])
-
-    def _read_frames(self, name: str) -> tuple[np.ndarray, np.ndarray]:
-        """The times and data of a saved segment of frames."""
-        with np.load(self.folder / name, allow_pickle=False) as frames:
-            return frames["times"], frames["data"]
 
     def _save_frames(self, key: str, storage: MemoryStorage, t: float) -> list[list]:
         """Save the frames the storage got since the last checkpoint (at time `t`)."""
@@ -302,9 +340,8 @@ class CheckpointTracker(TrackerBase):
         if len(storage) > saved:  # a new name: the last checkpoint lists the old ones
             name = f"frames-{key}-at-{t:g}.npz"
             times = np.array(storage.times[saved:], dtype=float)
-            write_npz(
-                self.folder / name, times=times, data=np.array(storage.data[saved:])
-            )
+            data = np.array(storage.data[saved:])
+            write_npz(self.folder / name, checksum=True, times=times, data=data)
             segments = [*segments, [saved, len(storage), name]]
         self._segments[key] = segments
         return segments
@@ -315,7 +352,8 @@ class CheckpointTracker(TrackerBase):
         storages = {}
         for key, storage in self._storages():
             if isinstance(storage, DurableFileStorage):
-                storages[key] = {"length": len(storage)}
+                length = len(storage)
+                storages[key] = {"length": length, "sha256": storage.digest(length)}
             else:
                 storages[key] = {"segments": self._save_frames(key, storage, t)}
         trackers = [
@@ -337,7 +375,9 @@ class CheckpointTracker(TrackerBase):
             "trackers": _pack(trackers, arrays),
         }
         arrays["document"] = np.array(json.dumps(document))
-        write_npz(self.folder / STATE, **arrays)  # the commit
+        if (self.folder / STATE).is_file():  # the last one, should this one be lost
+            os.replace(self.folder / STATE, self.folder / PREVIOUS)
+        write_npz(self.folder / STATE, checksum=True, **arrays)  # the commit
         self._logger.debug("Saved checkpoint at t=%g in %s", t, self.folder)
 
     def _remove_unlisted(self) -> None:
@@ -348,21 +388,37 @@ class CheckpointTracker(TrackerBase):
                 path.unlink()
 
 
-def read_checkpoint(folder: str | Path) -> Checkpoint:
+def saved_checkpoints(folder: str | Path) -> list[Path]:
+    """The checkpoint files in `folder`, the last one first (see :data:`PREVIOUS`)."""
+    paths = [Path(folder) / name for name in (STATE, PREVIOUS)]
+    return [path for path in paths if path.is_file()]
+
+
+def read_checkpoint(folder: str | Path, *, name: str = STATE) -> Checkpoint:
     """Read the checkpoint that :class:`CheckpointTracker` saved in `folder`.
 
     Args:
         folder (str or :class:`~pathlib.Path`): The checkpoint folder
+        name (str): The file: :data:`STATE`, or :data:`PREVIOUS` for the one before
 
     Returns:
         :class:`Checkpoint`: the saved state, its time and the trackers' progress
+
+    Raises:
+        DamagedFileError: if the file does not match its checksum (a
+            :class:`ValueError`)
+        ValueError: if it is not a checkpoint of this format
     """
-    path = Path(folder) / STATE
+    path = Path(folder) / name
     try:
-        with np.load(path, allow_pickle=False) as archive:
-            arrays = {key: archive[key] for key in archive.files}
+        arrays = read_npz(path)
         document = json.loads(str(arrays.pop("document")))
-    except (OSError, ValueError, KeyError) as err:
+    except FileNotFoundError:
+        msg = f"{path} holds no checkpoint"
+        raise ValueError(msg) from None
+    except (ValueError, KeyError) as err:
+        if isinstance(err, DamagedFileError):
+            raise
         msg = f"{path} is not a checkpoint pdegran can read ({err})"
         raise ValueError(msg) from None
     if document.get("format") != FORMAT:
@@ -422,7 +478,6 @@ def _type_name(tracker: TrackerBase) -> str:
     return f"{type(tracker).__module__}.{type(tracker).__qualname__}"
 
 
-
 def _json_values(info: dict[str, Any]) -> dict[str, Any]:
     """The entries of `info` that JSON can hold."""
     values = {}
@@ -467,4 +522,5 @@ __all__ = [
     "RecordedInterrupts",
     "check_resumable",
     "read_checkpoint",
+    "saved_checkpoints",
 ]

@@ -12,6 +12,7 @@ import pde
 import pytest
 
 from pdegran.cli import main
+from pdegran.trackers.checkpoint import read_checkpoint, saved_checkpoints
 
 ARGV = ["hexagons", "--steps", "40", "--size", "32", "--set", "radius=3"]
 ARGV += ["--no-progress"]
@@ -19,6 +20,7 @@ ARGV += ["--no-progress"]
 KILLER = """
 import os, signal, sys
 from pdegran.cli import main
+from pdegran.trackers.checkpoint import read_checkpoint, saved_checkpoints
 
 target, count, when = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 replace, calls = os.replace, []
@@ -96,8 +98,10 @@ def test_run_killed_with_sigkill_resumes_exactly(
         assert len(stored) >= t_saved  # every frame before the kill reads back
         np.testing.assert_array_equal(stored.times, np.arange(len(stored)))
     assert not (out / "summary.json").exists()
-    saved = np.load(out / "checkpoint" / "state.npz")
-    assert json.loads(str(saved["document"]))["t"] == t_saved
+    last = saved_checkpoints(out / "checkpoint")[0]
+    writing = (target, when) == ("state.npz", "before")  # the last one is lost
+    assert last.name == ("previous.npz" if writing else "state.npz")
+    assert read_checkpoint(last.parent, name=last.name).t == t_saved
     run(out, "--resume")
     assert_same_results(out, reference)
 
