@@ -1,0 +1,201 @@
+"""Runs whose files were damaged (cut at a random offset, a byte flipped), resumed:
+the damage is found, the run falls back to the checkpoint before or is refused with
+one line naming the file; it never continues from damaged data."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pde
+import pytest
+
+from pdegran.cli import main
+
+ARGV = ["run", "hexagons", "--steps", "40", "--size", "32", "--set", "radius=3"]
+ARGV += ["--no-progress"]
+
+KILLER = """
+import os, signal, sys
+from pdegran.cli import main
+
+count, replace, calls = int(sys.argv[1]), os.replace, []
+
+
+def replace_then_die(src, dst):
+    replace(src, dst)
+    if os.path.basename(dst) == "state.npz":
+        calls.append(dst)
+        if len(calls) == count:  # the count-th checkpoint is written
+            os.kill(os.getpid(), signal.SIGKILL)
+
+
+os.replace = replace_then_die
+sys.exit(main(sys.argv[2:]))
+"""
+
+
+def damage(path, rng: np.random.Generator, how: str) -> None:
+    """Cut `path` at a random byte offset, or flip the bits of one random byte."""
+    content = bytearray(path.read_bytes())
+    offset = int(rng.integers(len(content)))
+    if how == "cut":
+        del content[offset:]
+    else:
+        content[offset] ^= int(rng.integers(1, 256))
+    path.write_bytes(bytes(content))
+
+
+def frames(out) -> tuple[np.ndarray, np.ndarray, dict]:
+    """The stored frames and times, and the summary without its run time."""
+    with pde.FileStorage(out / "trajectory.h5", write_mode="read_only") as stored:
+        times, data = np.array(stored.times), np.array(stored.data)
+    summary = json.loads((out / "summary.json").read_text())
+    summary.pop("runtime_s")
+    return times, data, summary
+
+
+@pytest.fixture(scope="module")
+def unbroken(tmp_path_factory):
+    """The results of the run without interruption."""
+    out = tmp_path_factory.mktemp("unbroken") / "hex"
+    assert main([*ARGV, "--out", str(out)]) == 0
+    return frames(out)
+
+
+def killed_run(out, *extra: str):
+    """The run killed with SIGKILL just after its 25th checkpoint (t = 24)."""
+    argv = [sys.executable, "-c", KILLER, "25", *ARGV, "--out", str(out), *extra]
+    assert subprocess.run(argv, capture_output=True, timeout=300).returncode == -9
+    saved = {p.name for p in (out / "checkpoint").glob("*.npz")}
+    assert saved >= {"state.npz", "previous.npz"}
+    return out
+
+
+@pytest.fixture(scope="module")
+def killed(tmp_path_factory):
+    """The run killed after its 25th checkpoint."""
+    return killed_run(tmp_path_factory.mktemp("killed") / "hex")
+
+
+@pytest.fixture(scope="module")
+def killed_movie(tmp_path_factory):
+    """The run with a movie (whose frames the checkpoints save) killed after its
+    25th checkpoint."""
+    return killed_run(tmp_path_factory.mktemp("killed") / "hex", "--movie")
+
+
+def resume(out, capsys, *extra: str) -> tuple[int, str]:
+    """``pdegran run --resume`` in `out`: the exit status and stderr."""
+    capsys.readouterr()
+    try:
+        status = main([*ARGV, "--out", str(out), "--resume", *extra])
+    except SystemExit as stop:
+        status = stop.code
+    return status, capsys.readouterr().err
+
+
+def assert_refused(status: int, err: str, name: str) -> None:
+    """Exit status 2 and one line that names the damaged file."""
+    assert status == 2, err
+    assert len(err.strip().splitlines()) == 1, err
+    assert f"{name} is damaged" in err
+
+
+def assert_unbroken(out, unbroken) -> None:
+    """The results are those of the unbroken run, bit for bit."""
+    (t1, d1, s1), (t2, d2, s2) = frames(out), unbroken
+    np.testing.assert_array_equal(t1, t2)
+    np.testing.assert_array_equal(d1, d2)
+    assert s1 == s2
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", range(3))
+@pytest.mark.parametrize("how", ["cut", "flip"])
+def test_a_damaged_last_checkpoint_falls_back_to_the_one_before(
+    killed, unbroken, tmp_path, capsys, caplog, how, seed
+):
+    """state.npz cut or flipped: the run resumes from previous.npz and ends as the
+    unbroken run."""
+    out = tmp_path / "hex"
+    shutil.copytree(killed, out)
+    damage(out / "checkpoint" / "state.npz", np.random.default_rng(seed), how)
+    status, err = resume(out, capsys)
+    assert status == 0, err
+    assert "state.npz is damaged" in caplog.text  # said, as a warning
+    assert "resuming from the checkpoint before" in caplog.text
+    assert_unbroken(out, unbroken)
+
+
+@pytest.mark.slow
+def test_both_checkpoints_damaged_is_refused(killed, tmp_path, capsys, rng):
+    """state.npz and previous.npz damaged: refused with one line naming them."""
+    out = tmp_path / "hex"
+    shutil.copytree(killed, out)
+    damage(out / "checkpoint" / "state.npz", rng, "cut")
+    damage(out / "checkpoint" / "previous.npz", rng, "flip")
+    status, err = resume(out, capsys)
+    assert_refused(status, err, "state.npz")
+    assert "previous.npz is damaged" in err
+    assert not (out / "summary.json").exists()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("how", ["cut", "flip"])
+def test_a_damaged_trajectory_is_found(killed, unbroken, tmp_path, capsys, how, seed):
+    """trajectory.h5 cut or flipped at a random offset: refused with one line naming
+    it, or (where the damage hit bytes that hold no frame, or frames after the
+    checkpoint before) resumed to the unbroken run's results."""
+    out = tmp_path / "hex"
+    shutil.copytree(killed, out)
+    damage(out / "trajectory.h5", np.random.default_rng(seed), how)
+    status, err = resume(out, capsys)
+    if status == 0:
+        assert how == "flip"  # a cut file never reads
+        assert_unbroken(out, unbroken)
+    else:
+        assert_refused(status, err, "trajectory.h5")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("how", ["cut", "flip"])
+def test_damaged_saved_frames_are_found(
+    killed_movie, unbroken, tmp_path, capsys, caplog, how, rng
+):
+    """A file of saved frames cut or flipped: the checkpoint that needs it is not
+    taken; resumed from one that does not, or refused naming the file."""
+    out = tmp_path / "hex"
+    shutil.copytree(killed_movie, out)
+    saved = sorted((out / "checkpoint").glob("frames-*.npz"), key=_saved_at)
+    damage(saved[-1], rng, how)  # only the last checkpoint lists the newest
+    status, err = resume(out, capsys, "--movie")
+    assert status == 0, err
+    assert f"{saved[-1].name} is damaged" in caplog.text
+    assert_unbroken(out, unbroken)
+    assert (out / "movie.mp4").stat().st_size > 0
+    damaged = tmp_path / "older"
+    shutil.copytree(killed_movie, damaged)
+    damage(damaged / "checkpoint" / saved[0].name, rng, how)  # both list it
+    status, err = resume(damaged, capsys, "--movie")
+    assert_refused(status, err, saved[0].name)
+
+
+def _saved_at(path) -> float:
+    """The time of the checkpoint that saved a file of frames first."""
+    return float(path.stem.rsplit("-at-", 1)[1])
+
+
+@pytest.mark.slow
+def test_a_damaged_summary_is_named(unbroken, tmp_path, capsys, rng):
+    """A finished run whose summary.json is cut: --resume refuses, naming it."""
+    out = tmp_path / "hex"
+    assert main([*ARGV, "--out", str(out)]) == 0
+    damage(out / "summary.json", rng, "cut")
+    status, err = resume(out, capsys)
+    assert_refused(status, err, "summary.json")
+    assert "--overwrite" in err
