@@ -5,6 +5,8 @@ processes, whole scenes, the examples) run with ``pytest -q -m slow``. Tests tha
 compare one numba thread with two skip where numba has one thread (e.g. under
 ``NUMBA_NUM_THREADS=1``); with ``PDEGRAN_REQUIRE_THREADS=2`` in the environment (as
 ``.ci/run`` sets it) the session refuses to start unless numba may use two threads.
+The property tests (Hypothesis) run the profile named by ``HYPOTHESIS_PROFILE``:
+``quick`` (the default, 30 examples a test) or ``thorough`` (500).
 """
 
 from __future__ import annotations
@@ -16,8 +18,20 @@ import matplotlib as mpl
 import numpy as np
 import pde
 import pytest
+from hypothesis import HealthCheck, settings
 
 mpl.use("Agg")
+
+# Hypothesis: few examples in the quick suite, more with HYPOTHESIS_PROFILE=thorough;
+# no deadline, since the first example of a kernel compiles it
+settings.register_profile(
+    "quick",
+    max_examples=30,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
+settings.register_profile("thorough", settings.get_profile("quick"), max_examples=500)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "quick"))
 
 REQUIRE_THREADS = "PDEGRAN_REQUIRE_THREADS"
 """str: environment variable naming the numba threads that the session must allow"""

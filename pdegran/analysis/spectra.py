@@ -16,6 +16,7 @@ import numpy as np
 from scipy import fft, ndimage
 
 from ..core.fourier import wavevectors
+from ..core.validation import check_analysis_range
 
 FLAT_AMPLITUDE = 1e-2
 """float: A field is flat when its standard deviation is below this fraction of
@@ -139,9 +140,7 @@ def _field_data(field) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     if min(data.shape) < 4:
         msg = f"Field needs at least 4 cells along each axis, got shape {data.shape}"
         raise ValueError(msg)
-    if not np.all(np.isfinite(data)):
-        msg = "Field contains non-finite values"
-        raise ValueError(msg)
+    check_analysis_range(data)
     return data, spacing, origin
 
 

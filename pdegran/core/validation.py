@@ -160,6 +160,36 @@ def check_density(data: np.ndarray) -> np.ndarray:
     return data
 
 
+def check_slope_range(
+    data: np.ndarray, slope: Callable[[np.ndarray], Any], weight: float, *, c: float
+) -> None:
+    """Refuse a density whose sums of slopes could overflow its type in the map.
+
+    No difference of two densities exceeds the mass (densities are non-negative and
+    the map keeps the mass), so where ``weight * slope(mass)`` is finite in the
+    density's type, no sum of slopes over a disc of total weight `weight` overflows
+    at any step. (A demand that overflows is harmless: it exceeds what a site holds,
+    Case 2.)
+
+    Args:
+        data (:class:`~numpy.ndarray`): A density checked by :func:`check_density`
+        slope (callable): The slope function of one difference, ``G(x)``
+        weight (float): The total weight S(N) of the disc
+        c (float): The slope function's parameter, for the message
+    """
+    limit = np.finfo(data.dtype).max
+    mass = float(np.sum(data, dtype=np.float64))
+    with np.errstate(all="ignore"):
+        bound = weight * float(np.asarray(slope(np.array([mass])))[0])
+    if not bound < limit:  # nan included
+        msg = (
+            f"The density is too large for the map in {data.dtype.name}: the slope of "
+            f"its mass {mass:.3g} (c={c:g}) times the disc's weight {weight:g} exceeds "
+            f"{limit:.3g}; scale the density down"
+        )
+        raise ValueError(msg)
+
+
 def check_real_field(data: np.ndarray, name: str) -> np.ndarray:
     """Check that `data` holds finite real numbers and return it as a float array.
 
@@ -178,6 +208,41 @@ def check_real_field(data: np.ndarray, name: str) -> np.ndarray:
         msg = f"{name} contains non-finite values (nan or inf)"
         raise ValueError(msg)
     return data.astype(float, copy=False)
+
+
+ANALYSIS_LIMIT = 1e100
+"""float: the largest magnitude of a value the analysis takes: its moments and power
+spectra (cubes, squares of sums) stay far inside the float range below it"""
+
+
+def check_analysis_range(data: np.ndarray, name: str = "Field") -> None:
+    """Refuse values the analysis cannot take: nan, inf, or beyond
+    :data:`ANALYSIS_LIMIT` in magnitude.
+
+    Args:
+        data (:class:`~numpy.ndarray`): The values
+        name (str): What they are, for the error message
+    """
+    check_finite_values(data, name)
+    largest = float(np.max(np.abs(data), initial=0.0))
+    if largest > ANALYSIS_LIMIT:
+        msg = (
+            f"{name} has values up to {largest:.3g}, beyond the range of the analysis "
+            f"(|value| <= {ANALYSIS_LIMIT:g}); scale it down"
+        )
+        raise ValueError(msg)
+
+
+def check_finite_values(data: np.ndarray, name: str) -> None:
+    """Refuse `data` (real or complex) if it holds nan or inf.
+
+    Args:
+        data (:class:`~numpy.ndarray`): The values
+        name (str): What they are, for the error message
+    """
+    if not np.all(np.isfinite(data)):
+        msg = f"{name} contains non-finite values (nan or inf)"
+        raise ValueError(msg)
 
 
 OptionCheck = Callable[[Any, str], Any]

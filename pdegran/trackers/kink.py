@@ -9,6 +9,7 @@ from pde import ScalarField
 from pde.trackers.base import TrackerBase
 
 from ..analysis import find_fronts, pattern_field
+from ..core.validation import check_finite_values
 from ..models.base import counts_collisions
 from .base import TrackedSeries
 from .interrupts import BurstInterrupts
@@ -82,6 +83,7 @@ class KinkTracker(TrackedSeries, TrackerBase):
 
     def handle(self, field: FieldBase, t: float) -> None:
         """Keep the first state of a pair; find the fronts at the second."""
+        check_finite_values(field.data, f"The state at t={t:g}")  # now, not later
         state = pattern_field(field)
         if self._first is None:
             self._first, self._t_first = state.data.copy(), float(t)

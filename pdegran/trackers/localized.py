@@ -30,6 +30,7 @@ import pde
 from pde.trackers.base import FinishedSimulation, TrackerBase
 
 from ..analysis import LOCALIZED_COVERAGE, census, classify, period, structure_centre
+from ..core.validation import check_finite_values
 from .base import TrackedSeries
 from .interrupts import BurstInterrupts
 
@@ -134,6 +135,7 @@ class LocalizedStructureTracker(TrackedSeries, TrackerBase):
 
     def handle(self, field: FieldBase, t: float) -> None:
         """Collect the burst, then take the census."""
+        check_finite_values(field.data, f"The state at t={t:g}")  # now, not later
         if not self._burst:
             self._burst_time = t
         self._burst.append(field.copy())

@@ -9,6 +9,7 @@ from pde import FieldCollection
 from pde.trackers.base import FinishedSimulation, TrackerBase
 
 from ..analysis import is_flat, pattern_field, period
+from ..core.validation import check_finite_values
 from ..models.base import counts_collisions
 from .base import TrackedSeries
 from .interrupts import BurstInterrupts
@@ -101,6 +102,7 @@ class PeriodicStateTracker(TrackedSeries, TrackerBase):
 
     def handle(self, field: FieldBase, t: float) -> None:
         """Collect the burst, then decide on the period."""
+        check_finite_values(field.data, f"The state at t={t:g}")  # now, not later
         self._burst.append(field.data.copy())
         if len(self._burst) < BURST:
             return

@@ -73,8 +73,9 @@ def transfer_numpy(
     has_lower = lower_area > 0
     scale = np.zeros_like(sigma)
     status = lower_area[has_lower] / total_area
-    scale[has_lower] = alpha / total_area * mobility(status, epsilon)
-    total_demand = scale * slope_sum
+    with np.errstate(over="ignore"):  # a demand beyond the float range: Case 2
+        scale[has_lower] = alpha / total_area * mobility(status, epsilon)
+        total_demand = scale * slope_sum
 
     # Case 1 meets every demand; Case 2 sends all grains (round-off negatives have none)
     available = np.maximum(sigma, 0.0)

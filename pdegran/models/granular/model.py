@@ -290,13 +290,12 @@ class GranularPDE(MapPDE):
             raise ValueError(msg)
         shape = state.grid.shape
         functions = {"slope": self.slope, "mobility": self.mobility}
-        return [
-            (
-                TransferStage(shape, dx, cond, dtype=dtype, **functions),
-                self.diffusion_stage(state, dx, cond),
-            )
-            for cond in self.conditions
-        ]
+        stages = []
+        for cond in self.conditions:
+            transfer = TransferStage(shape, dx, cond, dtype=dtype, **functions)
+            transfer.check_range(state.data)
+            stages.append((transfer, self.diffusion_stage(state, dx, cond)))
+        return stages
 
     def diffusion_stage(
         self, state: ScalarField, dx: float, cond: Condition

@@ -11,7 +11,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ...core.validation import check_density, check_dtype, check_finite_number
+from ...core.validation import (
+    check_density,
+    check_dtype,
+    check_finite_number,
+    check_slope_range,
+)
 from ._transfer_kernel import transfer_kernel
 from .condition import Condition
 from .disc import check_disc, make_disc
@@ -89,7 +94,20 @@ class TransferStage:
             size = np.add.accumulate(weights)[-1]
             alpha, epsilon = scalar(condition.alpha), scalar(condition.epsilon)
             self._scale_args = (alpha, epsilon, size)
+        self._slope = python_function(slope)
         self._kernel = transfer_kernel(slope, mobility, disc_kind)
+
+    def check_range(self, density: np.ndarray) -> None:
+        """Refuse a density so large that the sums of slopes could overflow.
+
+        Args:
+            density (:class:`~numpy.ndarray`): A checked density (see
+                :func:`~pdegran.core.validation.check_density`)
+        """
+        c = self.condition.c
+        check_slope_range(
+            density, lambda x: self._slope(x, c), self.disc.weights.sum(), c=c
+        )
 
     @property
     def disc_size(self) -> int:
@@ -101,7 +119,8 @@ class TransferStage:
         cond, size = self.condition, self.disc_size
         status = np.arange(1, size + 1) / size
         mobility = python_function(mobility)(status, cond.epsilon)
-        return np.concatenate([[0.0], cond.alpha / size * mobility])
+        with np.errstate(over="ignore"):  # inf: the caller clips it
+            return np.concatenate([[0.0], cond.alpha / size * mobility])
 
     def __call__(self, density: np.ndarray, out: np.ndarray | None = None) -> int:
         """Apply the transfer to `density` (which may be `out` itself).
@@ -136,6 +155,7 @@ def _apply_transfer(density, dx, slope, mobility, **params) -> tuple[np.ndarray,
         mobility=mobility,
         dtype=data.dtype,
     )
+    stage.check_range(data)
     out = np.empty_like(data)
     return out, stage(data, out)
 
