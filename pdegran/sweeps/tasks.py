@@ -200,7 +200,8 @@ class TaskStore:
 
     def records(self) -> list[dict[str, Any]]:
         """The records of all finished tasks, sorted by key (damaged ones left out)."""
-        return [record for key in self.keys() if (record := self.read(key))]
+        records = (self.read(key) for key in self.keys())
+        return [record for record in records if record is not None]
 
 
 # --- tasks and chains ---------------------------------------------------------------

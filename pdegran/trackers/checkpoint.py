@@ -234,15 +234,18 @@ class CheckpointTracker(TrackerBase):
             ValueError: if the checkpoint saved other trackers
         """
         damaged: list[DamagedFileError] = []
+        passed: list[Path] = []  # checkpoints that need a damaged file
         for path in saved_checkpoints(self.folder):
             try:
                 saved, frames = self._checked(path)
             except DamagedFileError as err:
                 damaged.append(err)
+                passed.append(path)
                 continue
-            for err in damaged:  # passed over: not to be taken again
+            for err in damaged:
                 _logger.warning("%s: resuming from the checkpoint before", err)
-                err.path.unlink(missing_ok=True)
+            for earlier in passed:  # not to be taken again
+                earlier.unlink()
             break
         else:
             if not damaged:

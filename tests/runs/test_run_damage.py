@@ -9,6 +9,7 @@ import shutil
 import subprocess
 import sys
 
+import h5py
 import numpy as np
 import pde
 import pytest
@@ -199,3 +200,22 @@ def test_a_damaged_summary_is_named(unbroken, tmp_path, capsys, rng):
     status, err = resume(out, capsys)
     assert_refused(status, err, "summary.json")
     assert "--overwrite" in err
+
+
+@pytest.mark.slow
+def test_a_changed_frame_only_the_last_checkpoint_needs_falls_back(
+    killed, unbroken, tmp_path, capsys, caplog
+):
+    """The trajectory's frame 23 changed (HDF5 still reads it): the last checkpoint
+    (24 frames) is not taken, the one before (23 frames) is, the trajectory is kept
+    and cut to its frames, and the run ends as the unbroken one."""
+    out = tmp_path / "hex"
+    shutil.copytree(killed, out)
+    with h5py.File(out / "trajectory.h5", "a") as hdf:
+        assert len(hdf["data"]) >= 24
+        hdf["data"][23] = hdf["data"][23] * 1.5
+    status, err = resume(out, capsys)
+    assert status == 0, err
+    assert "trajectory.h5 is damaged" in caplog.text
+    assert not (out / "checkpoint").exists()
+    assert_unbroken(out, unbroken)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import hashlib
+import json
 import signal
 import subprocess
 import sys
@@ -9,6 +11,7 @@ import sys
 import numpy as np
 import pytest
 
+from pdegran.core.io import json_digest
 from pdegran.sweeps import SweepSpec, Task, TaskStore, drive, ramp_point, single
 
 TINY = SweepSpec(
@@ -46,7 +49,10 @@ def test_store_writes_array_then_record(tmp_path):
     assert store.records() == [{"x": None}, {"x": 1.5}]
     np.testing.assert_array_equal(store.read_array("b"), np.arange(4.0))
     assert store.read_array("a") is None
-    assert (tmp_path / "tasks" / "b.json").read_text() == '{\n "x": 1.5\n}'
+    written = json.loads((tmp_path / "tasks" / "b.json").read_text())
+    assert written == {"x": 1.5, "sha256": written["sha256"]}  # and its checksums
+    npy = hashlib.sha256((tmp_path / "tasks" / "b.npy").read_bytes()).hexdigest()
+    assert written["sha256"] == {"record": json_digest({"x": 1.5}), "array": npy}
     with pytest.raises(ValueError, match="JSON compliant"):
         store.write("c", {"x": float("nan")})
     assert not store.done("c")
