@@ -15,8 +15,13 @@ import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..core.io import DirectoryLock, write_json
-from ..trackers.checkpoint import STATE
+from ..core.io import (
+    DamagedFileError,
+    locked_directory,
+    remove_empty_folders,
+    write_json,
+)
+from ..trackers.checkpoint import saved_checkpoints
 
 if TYPE_CHECKING:
     from collections.abc import Iterator, Sequence
@@ -104,8 +109,7 @@ class RunDirectory:
             raise ValueError(msg)
         if (self.path / SUMMARY).is_file():
             return "complete"
-        saved = (self.checkpoint / STATE).is_file()
-        return "resume" if saved else "new"
+        return "resume" if saved_checkpoints(self.checkpoint) else "new"
 
     @contextlib.contextmanager
     def locked(self) -> Iterator[None]:
@@ -119,23 +123,9 @@ class RunDirectory:
             ValueError: if the output is not a directory or cannot be created
             DirectoryBusyError: if another live process writes into the directory
         """
-        if self.path.exists() and not self.path.is_dir():
-            msg = f"The output {self.path} is not a directory"
-            raise ValueError(msg)
-        self._created = [p for p in (self.path, *self.path.parents) if not p.exists()]
-        try:
-            self.path.mkdir(parents=True, exist_ok=True)
-            lock = DirectoryLock(self.path)
-            lock.acquire()
-        except OSError as err:
-            _remove_folders(self._created)
-            reason = err.strerror or str(err)
-            msg = f"Cannot create or write the output directory {self.path}: {reason}"
-            raise ValueError(msg) from None
-        try:
+        with locked_directory(self.path) as created:
+            self._created = created
             yield
-        finally:
-            lock.release()
 
     @contextlib.contextmanager
     def creating(self) -> Iterator[None]:
@@ -153,14 +143,14 @@ class RunDirectory:
             with tempfile.TemporaryFile(dir=self.path / CHECKPOINTS):
                 pass
         except OSError as err:
-            _remove_folders(made)
+            remove_empty_folders(made)
             reason = err.strerror or str(err)
             msg = f"Cannot create or write the output directory {self.path}: {reason}"
             raise ValueError(msg) from None
         try:
             yield
         except BaseException:
-            _remove_folders(made)
+            remove_empty_folders(made)
             raise
 
     def start(self) -> None:
@@ -185,16 +175,18 @@ class RunDirectory:
         shutil.rmtree(self.path / CHECKPOINTS, ignore_errors=True)
 
     def summary(self) -> dict[str, Any]:
-        """The summary of a finished run."""
-        return json.loads((self.path / SUMMARY).read_text())
+        """The summary of a finished run.
 
-
-
-def _remove_folders(folders: Sequence[Path]) -> None:
-    """Remove the folders that are empty, innermost first."""
-    for folder in folders:
-        with contextlib.suppress(OSError):
-            folder.rmdir()
+        Raises:
+            DamagedFileError: if ``summary.json`` cannot be read (a
+                :class:`ValueError` that names it)
+        """
+        path = self.path / SUMMARY
+        try:
+            return json.loads(path.read_bytes())
+        except ValueError as err:  # UnicodeDecodeError too
+            reason = f"{err}; replace the run with --overwrite"
+            raise DamagedFileError(path, reason) from None
 
 
 def _flat(value: Any, prefix: str = "") -> dict[str, Any]:

@@ -29,6 +29,7 @@ from .store import SweepDirectoryError, SweepStore
 from .sweep import SweepResult, run_sweep
 from .tasks import (
     Chain,
+    ClusterError,
     Task,
     TaskResult,
     TaskStore,
@@ -42,6 +43,7 @@ from .transitions import Transition, find_transitions
 
 __all__ = [
     "Chain",
+    "ClusterError",
     "SweepDirectoryError",
     "SweepResult",
     "SweepSpec",

@@ -8,7 +8,9 @@ each finished task in a folder, under a string key::
     <key>.json    its record: a task counts as finished once this file exists
 
 Every file goes through :func:`~pdegran.core.io.write_atomic`, so a client killed
-at any moment (even with SIGKILL) leaves whole files only.
+at any moment (even with SIGKILL) leaves whole files only. The record also holds the
+SHA-256 of itself and of the array (the entry ``"sha256"``, left out when it is read):
+a file that a crash of the machine damaged is found, and its task runs again.
 
 :func:`drive` runs *chains*: generators that yield a :class:`Task` and receive its
 :class:`TaskResult` before they yield the next one (a ramp of a sweep, a bisection,
@@ -35,6 +37,7 @@ pool's size, so that compiling works, and the task still runs on one thread.
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import io
 import json
 import logging
@@ -47,12 +50,23 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..core.io import write_atomic
+from ..core.io import CHECKSUM, DamagedFileError, json_digest, write_atomic
 
 if TYPE_CHECKING:
     import distributed
 
 _logger = logging.getLogger(__name__)
+
+
+class ClusterError(RuntimeError):
+    """The Dask cluster was lost or cannot be reached; the finished tasks are kept.
+
+    Raised by :func:`drive` when the scheduler goes away (its connection is lost,
+    the futures are cancelled) or a task killed every worker that ran it (Dask's
+    :class:`~distributed.KilledWorker`), and when the scheduler cannot be reached.
+    A worker that dies once is not an error: Dask runs its tasks again elsewhere.
+    """
+
 
 TASK_THREADS = 1
 """int: numba threads per task (parallelism is across tasks)"""
@@ -108,19 +122,61 @@ class TaskStore:
         return self.record_path(key).is_file()
 
     def read(self, key: str) -> dict[str, Any] | None:
-        """The record of a finished task, or None."""
+        """The record of a finished task, or None (also where it is damaged).
+
+        A record (or the array it lists) that does not match its checksum is damaged,
+        by a crash of the machine for instance: it is logged and the task counts as
+        not finished, so that it is run again and written anew.
+        """
         path = self.record_path(key)
-        return json.loads(path.read_text()) if path.is_file() else None
+        if not path.is_file():
+            return None
+        try:
+            return self._checked(path)
+        except DamagedFileError as err:
+            _logger.warning("%s: the task %s is run again", err, key)
+            return None
+
+    def _checked(self, path: Path) -> dict[str, Any]:
+        """The record in `path`, checked against its checksums (a record without
+        them, as pdegran 0.2 wrote, counts as damaged: its task runs again)."""
+        try:
+            record = json.loads(path.read_bytes())
+        except ValueError as err:  # UnicodeDecodeError too
+            raise DamagedFileError(path, str(err)) from None
+        if not isinstance(record, dict):
+            raise DamagedFileError(path, "not a record")
+        sums = record.pop(CHECKSUM, None)
+        if not isinstance(sums, dict) or sums.get("record") != json_digest(record):
+            raise DamagedFileError(path, "its checksum does not match its content")
+        if "array" in sums:
+            array = path.with_suffix(".npy")
+            try:
+                content = array.read_bytes()
+            except FileNotFoundError:
+                raise DamagedFileError(array, "missing") from None
+            if hashlib.sha256(content).hexdigest() != sums["array"]:
+                reason = "its checksum in the record does not match its content"
+                raise DamagedFileError(array, reason)
+        return record
 
     def read_array(self, key: str) -> np.ndarray | None:
         """The array kept with a task, or None."""
         path = self.record_path(key).with_suffix(".npy")
-        return np.load(path, allow_pickle=False) if path.is_file() else None
+        if not path.is_file():
+            return None
+        try:
+            return np.load(path, allow_pickle=False)
+        except (OSError, ValueError, EOFError) as err:
+            raise DamagedFileError(path, str(err)) from None
 
     def write(
         self, key: str, record: dict[str, Any], array: np.ndarray | None = None
     ) -> None:
         """Write a finished task: its array (if given), then its record.
+
+        The record holds the checksums of both (under ``"sha256"``), which
+        :meth:`read` checks.
 
         Args:
             key (str): The task's key (a file name without suffix)
@@ -129,11 +185,13 @@ class TaskStore:
         """
         self.path.mkdir(parents=True, exist_ok=True)
         path = self.record_path(key)
+        sums = {"record": json_digest(record)}
         if array is not None:
             buffer = io.BytesIO()
             np.save(buffer, np.asarray(array), allow_pickle=False)
+            sums["array"] = hashlib.sha256(buffer.getvalue()).hexdigest()
             write_atomic(path.with_suffix(".npy"), buffer.getvalue())
-        text = json.dumps(record, indent=1, allow_nan=False)
+        text = json.dumps({**record, CHECKSUM: sums}, indent=1, allow_nan=False)
         write_atomic(path, text.encode())
 
     def keys(self) -> list[str]:
@@ -141,8 +199,9 @@ class TaskStore:
         return sorted(p.stem for p in self.path.glob("*.json"))
 
     def records(self) -> list[dict[str, Any]]:
-        """The records of all finished tasks, sorted by key."""
-        return [self.read(key) for key in self.keys()]
+        """The records of all finished tasks, sorted by key (damaged ones left out)."""
+        records = (self.read(key) for key in self.keys())
+        return [record for record in records if record is not None]
 
 
 # --- tasks and chains ---------------------------------------------------------------
@@ -286,8 +345,8 @@ class _Driver:
 
     def collect(self, future) -> None:
         """Write a task that came back, then advance the chains waiting for it."""
-        result = future.result()
         key = self.keys.pop(future.key)
+        result = _result(future, key)
         for i, (chain, task) in enumerate(self.waiting.pop(key)):
             record = task.labels | result["record"]
             array = result.get(task.array) if task.array else None
@@ -299,6 +358,27 @@ class _Driver:
                     self.on_result(task, record)
             done = TaskResult(key, record, name=task.array, array=array, future=future)
             self.advance(chain, done)
+
+
+def _result(future: distributed.Future, key: str) -> dict[str, Any]:
+    """The result of the task `key`; a lost cluster raises a :class:`ClusterError`."""
+    from distributed import KilledWorker
+    from distributed.client import FutureCancelledError
+    from distributed.comm import CommClosedError
+
+    lost = f"lost the connection to the Dask scheduler while task {key} ran"
+    try:
+        return future.result()
+    except CommClosedError as err:  # the scheduler died while it sent the result
+        raise ClusterError(lost) from err
+    except FutureCancelledError as err:
+        if err.reason != "scheduler-connection-lost":
+            lost = f"the Dask cluster cancelled task {key} ({err.reason})"
+        raise ClusterError(lost) from err
+    except KilledWorker as err:
+        msg = f"task {key} ran on {err.allowed_failures + 1} Dask workers and all "
+        msg += f"of them died (the last one {err.last_worker.address})"
+        raise ClusterError(msg) from err
 
 
 def drive(
@@ -367,6 +447,17 @@ def local_cluster(workers: int | None = None) -> distributed.LocalCluster:
     )
 
 
+def _scheduler_client(address: str) -> distributed.Client:
+    """A client of the scheduler at `address`, or a :class:`ClusterError`."""
+    from distributed import Client
+
+    try:
+        return Client(address)
+    except (OSError, ValueError) as err:  # unreachable, or not an address
+        msg = f"cannot reach the Dask scheduler at {address}: {err}"
+        raise ClusterError(msg) from err
+
+
 @contextlib.contextmanager
 def connect(
     client: distributed.Client | None = None,
@@ -396,10 +487,11 @@ def connect(
         if not started:
             from distributed import Client
 
-            cluster = local_cluster(workers) if scheduler is None else None
-            if cluster is not None:
-                started.append(cluster)
-            started.insert(0, Client(cluster if cluster is not None else scheduler))
+            if scheduler is None:
+                started.append(local_cluster(workers))
+                started.insert(0, Client(started[0]))
+            else:
+                started.insert(0, _scheduler_client(scheduler))
         return started[0]
 
     try:
