@@ -64,6 +64,7 @@ def __getattr__(name: str):
     msg = f"module {__name__!r} has no attribute {name!r}"
     raise AttributeError(msg)
 
+
 __all__ = [
     "CheckpointTracker",
     "Condition",

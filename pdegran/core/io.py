@@ -38,6 +38,7 @@ if TYPE_CHECKING:
 
 _logger = logging.getLogger(__name__)
 
+
 class DirectoryBusyError(ValueError):
     """Another live process is writing into the output directory."""
 

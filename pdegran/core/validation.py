@@ -88,11 +88,13 @@ def random_generator(
     return rng
 
 
-def check_grid(grid) -> float:
+def check_grid(grid, *, walls: bool = False) -> float:
     """Check that a model can run on `grid` and return its spacing.
 
     Args:
         grid (:class:`~pde.grids.CartesianGrid`): The grid of the density field
+        walls (bool): Whether axes that are not periodic (walls at both ends) are
+            allowed; without, the grid must be periodic on both axes
 
     Returns:
         float: the grid spacing dx (= dy)
@@ -100,7 +102,7 @@ def check_grid(grid) -> float:
     if not isinstance(grid, CartesianGrid) or grid.dim != 2:
         msg = f"The model needs a 2-D CartesianGrid, not {grid!r}"
         raise ValueError(msg)
-    if not all(grid.periodic):
+    if not walls and not all(grid.periodic):
         msg = f"The model needs a grid periodic on both axes, not {grid!r}"
         raise ValueError(msg)
     dx, dy = grid.discretization
@@ -108,6 +110,145 @@ def check_grid(grid) -> float:
         msg = f"The grid spacing must be the same on both axes, not dx={dx}, dy={dy}"
         raise ValueError(msg)
     return float(dx)
+
+
+CONTAINER_SHAPES = ("circle",)
+"""tuple: the containers that can be named instead of given as a mask"""
+
+
+def check_container_spec(container: Any) -> str | np.ndarray | None:
+    """Check a container as given by the user, before any grid is known.
+
+    Args:
+        container: None (no container), "circle", or a boolean array (True = inside)
+
+    Returns:
+        The container: None, the name, or the mask as a read-only boolean array
+    """
+    if container is None:
+        return None
+    if isinstance(container, str):
+        if container not in CONTAINER_SHAPES:
+            names = ", ".join(map(repr, CONTAINER_SHAPES))
+            msg = f"container must be {names} or a boolean array, not {container!r}"
+            raise ValueError(msg)
+        return container
+    mask = np.asarray(container)
+    if mask.dtype != np.bool_:
+        msg = (
+            "container must be a boolean array (True = inside), not an array of type "
+            f"{mask.dtype}"
+        )
+        raise ValueError(msg)
+    if mask.ndim != 2:
+        msg = f"container must be a 2-D boolean array, not of shape {mask.shape}"
+        raise ValueError(msg)
+    if not mask.any():
+        msg = "The container is empty: its mask has no cell inside (True)"
+        raise ValueError(msg)
+    mask = mask.copy()
+    mask.flags.writeable = False
+    return mask
+
+
+def circle_mask(grid) -> np.ndarray:
+    """The cells of `grid` whose centres r satisfy |r - c| <= rho (the circular cell).
+
+    c is the grid's centre and rho half its shorter side.
+
+    Args:
+        grid (:class:`~pde.grids.CartesianGrid`): A 2-D grid
+
+    Returns:
+        :class:`~numpy.ndarray`: boolean mask indexed like the field's data
+    """
+    lower = np.array([bounds[0] for bounds in grid.axes_bounds])
+    lengths = np.array([bounds[1] - bounds[0] for bounds in grid.axes_bounds])
+    centre = lower + lengths / 2
+    rho = lengths.min() / 2
+    x, y = (coords - c for coords, c in zip(grid.axes_coords, centre, strict=True))
+    distance2 = x[:, None] ** 2 + y[None, :] ** 2
+    return distance2 <= rho**2 * (1 + 1e-12)
+
+
+def check_container(container: Any, grid) -> np.ndarray | None:
+    """The container's mask on `grid` (True = inside), or None without a container.
+
+    Args:
+        container: None, "circle" or a boolean array of the grid's shape
+        grid (:class:`~pde.grids.CartesianGrid`): The 2-D grid of the density
+
+    Returns:
+        :class:`~numpy.ndarray`: the read-only boolean mask, or None
+    """
+    container = check_container_spec(container)
+    if container is None:
+        return None
+    if isinstance(container, str):
+        mask = circle_mask(grid)
+        mask.flags.writeable = False
+        return mask
+    return check_mask(container, grid.shape)
+
+
+def check_periodic(periodic: Any) -> tuple[bool, bool]:
+    """Whether each of two axes is periodic, from one flag or one per axis."""
+    flags = [periodic] * 2 if isinstance(periodic, (bool, np.bool_)) else periodic
+    try:
+        flags = list(flags)
+    except TypeError:
+        flags = None
+    if (
+        flags is None
+        or len(flags) != 2
+        or not all(isinstance(f, (bool, np.bool_)) for f in flags)
+    ):
+        msg = f"periodic must be True, False or one of them per axis, not {periodic!r}"
+        raise ValueError(msg)
+    return bool(flags[0]), bool(flags[1])
+
+
+def check_mask(container: Any, shape: tuple[int, ...]) -> np.ndarray | None:
+    """A container's boolean mask for data of `shape` (None: no container).
+
+    Args:
+        container: None or a boolean array (True = inside)
+        shape (tuple): The shape of the data
+
+    Returns:
+        :class:`~numpy.ndarray`: the read-only mask, or None
+    """
+    if isinstance(container, str):
+        msg = f"container must be a boolean array here, not {container!r}"
+        raise ValueError(msg)
+    mask = check_container_spec(container)
+    if mask is not None and mask.shape != tuple(shape):
+        msg = (
+            f"The container's mask has shape {mask.shape}, but the grid has "
+            f"{tuple(shape)} cells (the mask is indexed like field.data)"
+        )
+        raise ValueError(msg)
+    return mask
+
+
+def check_outside_empty(data: np.ndarray, inside: np.ndarray | None) -> None:
+    """Refuse a density with grains in the cells outside the container.
+
+    Args:
+        data (:class:`~numpy.ndarray`): The density
+        inside (:class:`~numpy.ndarray`): The container's mask, or None
+    """
+    if inside is None:
+        return
+    outside = np.asarray(data)[~inside]
+    if outside.size and np.any(outside != 0):
+        count = int(np.count_nonzero(outside))
+        msg = (
+            f"The density has grains outside the container ({count} of "
+            f"{outside.size} outside cells are not zero, up to "
+            f"{np.abs(outside).max():g}); cells outside hold no grains"
+        )
+        raise ValueError(msg)
 
 
 def check_dtype(dtype) -> np.dtype:

@@ -312,9 +312,7 @@ class MapPDE(PatternModel, PDEBase):
             "pde.Controller(pdegran.MapSolver(eq), t_range, tracker)."
         )
 
-    def solve(
-        self, state, t_range, dt=None, tracker="auto", *, solver="map", **kwargs
-    ):
+    def solve(self, state, t_range, dt=None, tracker="auto", *, solver="map", **kwargs):
         """Run the map from `state` over `t_range` (in collisions).
 
         Like :meth:`pde.PDEBase.solve`, but the map advances in whole steps (dt = 1)

@@ -189,7 +189,6 @@ class RunDirectory:
         return json.loads((self.path / SUMMARY).read_text())
 
 
-
 def _remove_folders(folders: Sequence[Path]) -> None:
     """Remove the folders that are empty, innermost first."""
     for folder in folders:

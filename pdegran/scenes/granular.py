@@ -378,4 +378,3 @@ register_scene(
         trackers=("kink",),
     )
 )
-

@@ -127,4 +127,3 @@ def read_tracker_data(filename: str | Path) -> dict[str, np.ndarray]:
             return {key: data[key] for key in data.files}
     msg = f"Tracker data are read from .json or .npz files, not {path.name!r}"
     raise ValueError(msg)
-

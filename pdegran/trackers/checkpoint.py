@@ -422,7 +422,6 @@ def _type_name(tracker: TrackerBase) -> str:
     return f"{type(tracker).__module__}.{type(tracker).__qualname__}"
 
 
-
 def _json_values(info: dict[str, Any]) -> dict[str, Any]:
     """The entries of `info` that JSON can hold."""
     values = {}

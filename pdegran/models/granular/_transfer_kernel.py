@@ -26,11 +26,20 @@ The kernel is type-generic: a float32 density gives a float32 kernel, since ever
 constant and scalar it uses has the density's type (numba would promote the arithmetic
 to float64 on a single float64 scalar or literal).
 
-Two variants are compiled from the same code by :func:`transfer_kernel`, specialised
+Variants are compiled from the same code by :func:`transfer_kernel`, specialised
 on what is fixed: the lattice disc (unit weights; the mobility enters through a table
 of ``alpha / K M(k / K)`` for the K + 1 possible counts, so the kernel evaluates no
 power) and the area disc (each neighbour weighted by its covered fraction; the status
-is continuous, so the mobility is evaluated per site).
+is continuous, so the mobility is evaluated per site), each on a periodic grid or in a
+domain with walls or a container. In a domain, the interaction region N(r) holds only
+the cells inside: the cells outside (the halo on a wall axis, the container's outside
+and its periodic images) are set to +inf in the padded density before the first pass,
+so they are never lower, and to -inf before the second, so they are never higher; the
+inner loops are those of the periodic grid, with no extra work per pair. A site's
+S(N(r)) is then per site: the lattice table has a row per size K(r) that occurs,
+indexed per site, and the area disc divides by the site's own S(N(r)). Sites outside
+compute values that are thrown away (nothing exceeds their +inf, so none is in Case 2)
+and are set to zero at the end.
 """
 
 from __future__ import annotations
@@ -40,6 +49,7 @@ import types
 from typing import TYPE_CHECKING
 
 import numba as nb
+import numpy as np
 
 from .functions import compiled_function, paper_mobility, paper_slope
 
@@ -70,6 +80,33 @@ def fill_halo(padded, pad):
             padded[pad + n0 + i, j] = padded[pad + i, j]
 
 
+@nb.njit(inline="always")
+def _periodic_domain(padded, domain, value):
+    """On a periodic grid every cell is inside: nothing to mark."""
+
+
+@nb.njit(inline="always")
+def _periodic_out(out, domain):
+    """On a periodic grid every cell is inside: nothing to clear."""
+
+
+@nb.njit
+def _mark_outside(padded, domain, value):
+    """Set the padded cells outside the domain (their rows and columns) to `value`."""
+    rows, cols = domain[0], domain[1]
+    for k in range(rows.size):
+        padded[rows[k], cols[k]] = value
+
+
+@nb.njit
+def _clear_outside(out, domain):
+    """Set the sites outside the domain to zero: they hold no grains."""
+    rows, cols = domain[2], domain[3]
+    zero = out.dtype.type(0)
+    for k in range(rows.size):
+        out[rows[k], cols[k]] = zero
+
+
 # the functions a variant is specialised on (module globals, replaced per variant)
 _slope = compiled_function(paper_slope)
 _mobility = compiled_function(paper_mobility)
@@ -88,14 +125,14 @@ def _area_weight(weight, value):
 
 
 @nb.njit(inline="always")
-def _table_scale(lower, scale_args):
+def _table_scale(lower, scale_args, i, j):
     """alpha / K * M(k / K) of a site with k lower neighbours, from the table."""
     (table,) = scale_args
     return table[int(lower)]
 
 
 @nb.njit(inline="always", error_model="numpy")
-def _area_scale(lower, scale_args):
+def _area_scale(lower, scale_args, i, j):
     """alpha / S(N) * M(S(N<) / S(N)) of a site, with S(N<) / dx^2 = `lower`."""
     alpha, epsilon, size = scale_args
     if lower > 0:
@@ -103,8 +140,27 @@ def _area_scale(lower, scale_args):
     return lower  # zero: a local minimum sends nothing
 
 
+@nb.njit(inline="always")
+def _site_table_scale(lower, scale_args, i, j):
+    """alpha / K(r) * M(k / K(r)) from the table row of the site's own K(r)."""
+    tables, rows = scale_args
+    return tables[rows[i, j], int(lower)]
+
+
+@nb.njit(inline="always", error_model="numpy")
+def _site_area_scale(lower, scale_args, i, j):
+    """alpha / S(N(r)) * M(S(N<) / S(N(r))) with the site's own S(N(r)) / dx^2."""
+    alpha, epsilon, sizes = scale_args
+    if lower > 0:
+        size = sizes[i, j]
+        return alpha / size * _mobility(lower / size, epsilon)
+    return lower  # zero: a site with no lower neighbour inside sends nothing
+
+
 _weigh = _unit_weight
 _site_scale = _table_scale
+_mark_domain = _periodic_domain
+_clear_domain = _periodic_out
 
 
 @nb.njit(fastmath=FASTMATH, error_model="numpy")
@@ -156,7 +212,7 @@ def _settle(padded, weight, pad, i, lower, demand, scale_args, result):
     emptied = 0
     for j in range(n1):
         sigma = centre[j]
-        scale = _site_scale(lower[j], scale_args)
+        scale = _site_scale(lower[j], scale_args, i, j)
         total = scale * demand[j]
         available = max(sigma, zero)  # round-off negatives have no grains
         is_case2 = total > available  # Case 2: everything leaves, pro rata
@@ -197,7 +253,7 @@ def _gather_higher(padded, weight, pad, i, di, dj, weights, c, gain):
 
 
 @nb.njit(parallel=True, cache=True, fastmath=FASTMATH, error_model="numpy")
-def transfer_paper(density, out, work, disc, c, scale_args):
+def transfer_paper(density, out, work, disc, c, scale_args, domain):
     """Apply the grain transfer to `density`, writing into `out` (which may be it).
 
     This is the paper's G and M on the lattice disc; :func:`transfer_kernel` compiles
@@ -215,7 +271,13 @@ def transfer_paper(density, out, work, disc, c, scale_args):
         c: Parameter of G
         scale_args: What gives a site's alpha / S(N) M(S(N<) / S(N)): (table,) with
             the values for k = 0..K lower neighbours on the lattice (table[0] = 0);
-            (alpha, epsilon, S(N) / dx^2) for the area disc
+            (alpha, epsilon, S(N) / dx^2) for the area disc. In a domain: (tables,
+            rows) with a table per K(r) and each site's row (int64, of shape
+            (n0, n1)) on the lattice; (alpha, epsilon, sizes) with each site's
+            S(N(r)) / dx^2 for the area disc
+        domain: Empty on a periodic grid; in a domain (rows, cols, site_rows,
+            site_cols): the padded cells outside (the halo on wall axes, the
+            container's outside and its images) and the sites outside (int64)
 
     All floating point arrays and scalars have the density's type.
     Returns the number of sites in Case 2 (all their grains leave).
@@ -228,6 +290,7 @@ def transfer_paper(density, out, work, disc, c, scale_args):
         for j in range(n1):
             padded[pad + i, pad + j] = density[i, j]
     fill_halo(padded, pad)
+    _mark_domain(padded, domain, padded.dtype.type(np.inf))  # never lower
 
     # pass 1: each site's total demand decides how much leaves it; `weight` is its
     # outflow per unit of G, so that the neighbour r' receives weight * G
@@ -239,6 +302,7 @@ def transfer_paper(density, out, work, disc, c, scale_args):
             padded, weight, pad, i, lower[i], demand[i], scale_args, result[i]
         )
     fill_halo(weight, pad)
+    _mark_domain(padded, domain, padded.dtype.type(-np.inf))  # never higher
 
     # pass 2: gather what each higher neighbour sends (the disc is symmetric)
     for k in nb.prange(n0):
@@ -246,11 +310,18 @@ def transfer_paper(density, out, work, disc, c, scale_args):
         _gather_higher(padded, weight, pad, i, di, dj, weights, c, result[i])
         for j in range(n1):
             out[i, j] = result[i, j]
+    _clear_domain(out, domain)
     return case2
 
 
 def _specialise(
-    name: str, *, cache: bool, slope: Callable, mobility: Callable, area: bool
+    name: str,
+    *,
+    cache: bool,
+    slope: Callable,
+    mobility: Callable,
+    area: bool,
+    domain: bool,
 ) -> Callable:
     """The kernel's code compiled with other functions in its module globals.
 
@@ -260,6 +331,9 @@ def _specialise(
     namespace = dict(globals(), _slope=compiled_function(slope))
     namespace["_mobility"] = compiled_function(mobility)
     namespace["_weigh"] = _area_weight if area else _unit_weight
+    if domain:
+        namespace["_mark_domain"] = _mark_outside
+        namespace["_clear_domain"] = _clear_outside
 
     def copy(dispatcher, name, **options):
         func = types.FunctionType(dispatcher.py_func.__code__, namespace, name)
@@ -268,14 +342,22 @@ def _specialise(
         options.pop("nopython", None)  # implied by njit
         return nb.njit(**options)(func)
 
-    namespace["_site_scale"] = copy(_area_scale if area else _table_scale, "scale")
+    scales = {
+        (False, False): _table_scale,
+        (True, False): _area_scale,
+        (False, True): _site_table_scale,
+        (True, True): _site_area_scale,
+    }
+    namespace["_site_scale"] = copy(scales[area, domain], "scale")
     for helper in (_sum_lower, _settle, _gather_higher):
         namespace[helper.__name__] = copy(helper, helper.__name__)
     return copy(transfer_paper, name, cache=cache)
 
 
 @functools.cache
-def transfer_kernel(slope: Callable, mobility: Callable, disc: str) -> Callable:
+def transfer_kernel(
+    slope: Callable, mobility: Callable, disc: str, *, domain: bool = False
+) -> Callable:
     """The compiled first stage for these functions and this disc.
 
     The paper's functions use kernels cached on disk; others compile once per process.
@@ -285,13 +367,16 @@ def transfer_kernel(slope: Callable, mobility: Callable, disc: str) -> Callable:
         mobility (callable): Mobility function ``mobility(status, epsilon)`` (only the
             area disc calls it; the lattice disc takes its values from the table)
         disc (str): "lattice" or "area"
+        domain (bool): Whether the grid has walls or a container (cells outside)
 
     Returns:
         callable: the kernel, with the arguments of :func:`transfer_paper`
     """
     area = disc == "area"
     paper = slope is paper_slope and (mobility is paper_mobility or not area)
-    if paper and not area:
+    if paper and not area and not domain:
         return transfer_paper
-    name = f"transfer_{disc}{'_paper' if paper else ''}"
-    return _specialise(name, cache=paper, slope=slope, mobility=mobility, area=area)
+    name = f"transfer_{disc}{'_domain' if domain else ''}{'_paper' if paper else ''}"
+    return _specialise(
+        name, cache=paper, slope=slope, mobility=mobility, area=area, domain=domain
+    )

@@ -1,7 +1,8 @@
 """Readable NumPy implementation of the first stage, the twin of the numba kernel.
 
-It follows the paper's wording step by step with `np.roll`, and is used by the tests to
-hold the compiled kernel to the definition. It is slow and needs no compilation. It
+It follows the paper's wording step by step, shifting the density by explicit padding
+(periodic images on a periodic axis, nothing on a wall axis), and is used by the tests
+to hold the compiled kernel to the definition. It is slow and needs no compilation. It
 computes in float64 whatever the input's type, so it is also the reference of the
 float32 kernel.
 """
@@ -30,8 +31,15 @@ def transfer_numpy(
     slope: Callable = paper_slope,
     mobility: Callable = paper_mobility,
     disc: str = "lattice",
+    periodic: tuple[bool, bool] = (True, True),
+    container: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Apply the grain transfer to a periodic 2-D density, in float64.
+    """Apply the grain transfer to a 2-D density, in float64.
+
+    The interaction region of r is N(r) = {r' inside | 0 < |r' - r| <= R}: the cells
+    of the disc that are inside the domain (not beyond a wall, not outside the
+    container), and S(N(r)) is the sum of their weights; cells outside send and
+    receive nothing.
 
     Args:
         density (:class:`~numpy.ndarray`): Density sigma_n on a periodic grid
@@ -44,6 +52,9 @@ def transfer_numpy(
         mobility (callable): Mobility function ``mobility(status, epsilon)``
         disc (str): "lattice" or "area": which offsets the disc holds and their
             weights a_q (areas in units of dx^2)
+        periodic (tuple): Whether each axis is periodic (else walls at both ends)
+        container (:class:`~numpy.ndarray`, optional): Boolean mask of the cells
+            inside (True), all if omitted
 
     Returns:
         tuple: The density after the first stage and a boolean mask of the Case-2 sites
@@ -52,28 +63,52 @@ def transfer_numpy(
     sigma = np.asarray(density, dtype=float)
     shape = make_disc(radius, dx, disc)
     offsets = list(zip(shape.di, shape.dj, shape.weights, strict=True))
+    inside = np.ones(sigma.shape, bool) if container is None else np.asarray(container)
+    reach = shape.reach
 
-    def at(field: np.ndarray, i: int, j: int) -> np.ndarray:
-        """The value of `field` at r + (i, j) for every site r."""
-        return np.roll(field, (-i, -j), axis=(0, 1))
+    def padded(field: np.ndarray, outside) -> np.ndarray:
+        """`field` with a halo of the disc's reach: images or `outside` (walls)."""
+        for axis, wraps in enumerate(periodic):
+            width = [(0, 0), (0, 0)]
+            width[axis] = (reach, reach)
+            if wraps:
+                field = np.pad(field, width, mode="wrap")
+            else:
+                field = np.pad(field, width, constant_values=outside)
+        return field
+
+    def shifted(field: np.ndarray, outside) -> Callable:
+        """The values of `field` at r + (i, j) for every site r, as at(i, j)."""
+        wide = padded(field, outside)
+        n0, n1 = field.shape
+
+        def at(i: int, j: int) -> np.ndarray:
+            return wide[reach + i : reach + i + n0, reach + j : reach + j + n1]
+
+        return at
+
+    sigma_at, inside_at = shifted(sigma, 0.0), shifted(inside, False)
 
     # the area S(N<) of the lower neighbours N< and their sum of a_q G, in units of
-    # dx^2; S(N) is the sum of all weights (K on the lattice)
+    # dx^2; S(N) is the sum of the weights of the neighbours inside (K on the
+    # lattice, away from walls)
     lower_area = np.zeros_like(sigma)
     slope_sum = np.zeros_like(sigma)
-    total_area = 0.0
+    total_area = np.zeros_like(sigma)
     for i, j, weight in offsets:
-        diff = sigma - at(sigma, i, j)
-        lower = diff > 0
+        neighbour = inside_at(i, j)
+        diff = sigma - sigma_at(i, j)
+        lower = neighbour & (diff > 0)
         lower_area += np.where(lower, weight, 0.0)
         slope_sum += np.where(lower, weight * slope(np.where(lower, diff, 1.0), c), 0)
-        total_area += weight
+        total_area += np.where(neighbour, weight, 0.0)
 
     # demand delta * dx^2 = alpha / S(N) * a_q * G * M(status); its sum is Sigma(r)
-    has_lower = lower_area > 0
+    has_lower = inside & (lower_area > 0)
     scale = np.zeros_like(sigma)
-    status = lower_area[has_lower] / total_area
-    scale[has_lower] = alpha / total_area * mobility(status, epsilon)
+    size = total_area[has_lower]
+    status = lower_area[has_lower] / size
+    scale[has_lower] = alpha / size * mobility(status, epsilon)
     total_demand = scale * slope_sum
 
     # Case 1 meets every demand; Case 2 sends all grains (round-off negatives have none)
@@ -86,9 +121,10 @@ def transfer_numpy(
     np.divide(available, slope_sum, out=per_unit_slope, where=case2)
 
     result = sigma - outflow
+    per_unit_at = shifted(per_unit_slope, 0.0)
     for i, j, weight in offsets:
-        diff = at(sigma, i, j) - sigma  # neighbours with more grains send to r
-        higher = diff > 0
-        sent = at(per_unit_slope, i, j) * weight * slope(np.where(higher, diff, 1.0), c)
+        diff = sigma_at(i, j) - sigma  # neighbours inside with more grains send to r
+        higher = inside & inside_at(i, j) & (diff > 0)
+        sent = per_unit_at(i, j) * weight * slope(np.where(higher, diff, 1.0), c)
         result += np.where(higher, sent, 0.0)
-    return result, case2
+    return np.where(inside, result, 0.0), case2 & inside

@@ -268,9 +268,7 @@ class GranularPDE(MapPDE):
         if grid is None:
             return continuum_onset(radius=radius, diffusion=diffusion)
         dx = check_grid(grid)
-        return flat_onset(
-            grid.shape, dx, radius=radius, diffusion=diffusion, disc=disc
-        )
+        return flat_onset(grid.shape, dx, radius=radius, diffusion=diffusion, disc=disc)
 
     def make_stages(
         self, state: ScalarField

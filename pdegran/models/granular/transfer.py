@@ -2,7 +2,8 @@
 
 :class:`TransferStage` holds what one grid and one condition need (disc offsets, work
 arrays, compiled kernel), so the solver's loop only calls it. The functions
-:func:`transfer` and :func:`case2_fraction` apply it once to a plain periodic 2-D array.
+:func:`transfer` and :func:`case2_fraction` apply it once to a plain 2-D array
+(periodic, or with walls and a container).
 """
 
 from __future__ import annotations
@@ -11,10 +12,17 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ...core.validation import check_density, check_dtype, check_finite_number
+from ...core.validation import (
+    check_density,
+    check_dtype,
+    check_finite_number,
+    check_mask,
+    check_outside_empty,
+    check_periodic,
+)
 from ._transfer_kernel import transfer_kernel
 from .condition import Condition
-from .disc import check_disc, make_disc
+from .disc import Disc, check_disc, make_disc
 from .functions import (
     check_functions,
     paper_mobility,
@@ -37,6 +45,11 @@ class TransferStage:
     :math:`\\sigma(r)` every demand is met (Case 1), otherwise all of :math:`\\sigma(r)`
     leaves in proportion to the demands (Case 2). All outflows use the same state.
     The disc (:mod:`~pdegran.models.granular.disc`) is the condition's `disc`.
+
+    In a domain with walls (axes that are not periodic) or a container, N(r) holds
+    only the cells inside, :math:`N(r) = \\{r' \\text{ inside} \\mid 0 < |r' - r|
+    \\le R\\}`, and S(N(r)) is per site: the paper's formulas with N taken literally.
+    Cells outside hold no grains, send and receive nothing.
     """
 
     def __init__(
@@ -48,6 +61,8 @@ class TransferStage:
         slope: Callable = paper_slope,
         mobility: Callable = paper_mobility,
         dtype: DTypeLike = np.float64,
+        periodic: tuple[bool, bool] = (True, True),
+        inside: np.ndarray | None = None,
     ):
         """
         Args:
@@ -58,21 +73,33 @@ class TransferStage:
             slope (callable): Slope function ``slope(x, c)``
             mobility (callable): Mobility function ``mobility(status, epsilon)``
             dtype: The density's type, float64 or float32; the stage computes in it
+            periodic (tuple): Whether each axis is periodic; an axis that is not has
+                walls at both ends
+            inside (:class:`~numpy.ndarray`, optional): The container, a boolean
+                mask of `shape` (True = inside); all cells are inside if omitted
         """
         self.dtype = check_dtype(dtype)
         disc_kind = condition.disc or "lattice"
         check_disc(condition.radius, dx, shape, disc_kind)
         self.disc = make_disc(condition.radius, dx, disc_kind)
+        self.condition = condition
+        self.shape = tuple(shape)
+        self.pad = self.disc.reach
+        self.domain = Domain(self.shape, periodic, inside, self.pad)
+        statuses = self.disc.statuses
+        if self.domain.walled and disc_kind == "lattice":
+            sizes = np.unique(self.domain.sizes(self.disc, np.float64))
+            sizes = sizes[sizes > 0].astype(int)
+            statuses = np.unique(
+                np.concatenate([np.arange(1, k + 1) / k for k in sizes])
+            )
         check_functions(
             slope,
             mobility,
             c=condition.c,
             epsilon=condition.epsilon,
-            statuses=self.disc.statuses,
+            statuses=statuses,
         )
-        self.condition = condition
-        self.shape = tuple(shape)
-        self.pad = self.disc.reach
         padded_shape = (shape[0] + 2 * self.pad, shape[1] + 2 * self.pad)
         work = (padded_shape, padded_shape, shape, shape, shape)
         self._work = tuple(np.empty(size, self.dtype) for size in work)
@@ -80,28 +107,42 @@ class TransferStage:
         weights = disc.weights.astype(self.dtype)
         self._disc = (disc.di, disc.dj, weights)
         self._c = scalar(condition.c)
-        if disc_kind == "lattice":
-            # beyond float32's range every demand exceeds what a site holds anyway
-            table = np.minimum(self._scale_table(mobility), np.finfo(self.dtype).max)
-            self._scale_args = (table.astype(self.dtype),)
+        walled = self.domain.walled
+        if disc_kind == "lattice" and not walled:
+            self._scale_args = (self._scale_table(mobility, self.disc_size),)
+        elif disc_kind == "lattice":
+            # a table per size K(r) that occurs; each site indexes its own
+            counts = self.domain.sizes(self.disc, np.float64).astype(np.int64)
+            sizes, rows = np.unique(counts, return_inverse=True)
+            tables = np.zeros((sizes.size, self.disc_size + 1), self.dtype)
+            for row, size in enumerate(sizes):
+                if size > 0:  # no neighbour inside: the site sends nothing
+                    tables[row, : size + 1] = self._scale_table(mobility, size)
+            self._scale_args = (tables, rows.reshape(self.shape).astype(np.int64))
         else:
             # S(N) summed in the kernel's order, so that a peak's status is exactly 1
-            size = np.add.accumulate(weights)[-1]
+            if walled:
+                size = self.domain.sizes(self.disc, self.dtype)
+            else:
+                size = np.add.accumulate(weights)[-1]
             alpha, epsilon = scalar(condition.alpha), scalar(condition.epsilon)
             self._scale_args = (alpha, epsilon, size)
-        self._kernel = transfer_kernel(slope, mobility, disc_kind)
+        self._domain_args = self.domain.kernel_args()
+        self._kernel = transfer_kernel(slope, mobility, disc_kind, domain=walled)
 
     @property
     def disc_size(self) -> int:
         """int: number K of offsets in the interaction region"""
         return self.disc.size
 
-    def _scale_table(self, mobility: Callable) -> np.ndarray:
+    def _scale_table(self, mobility: Callable, size: int) -> np.ndarray:
         """alpha / K * M(k / K) for k = 0..K lower neighbours (lattice disc only)."""
-        cond, size = self.condition, self.disc_size
+        cond = self.condition
         status = np.arange(1, size + 1) / size
         mobility = python_function(mobility)(status, cond.epsilon)
-        return np.concatenate([[0.0], cond.alpha / size * mobility])
+        table = np.concatenate([[0.0], cond.alpha / size * mobility])
+        # beyond float32's range every demand exceeds what a site holds anyway
+        return np.minimum(table, np.finfo(self.dtype).max).astype(self.dtype)
 
     def __call__(self, density: np.ndarray, out: np.ndarray | None = None) -> int:
         """Apply the transfer to `density` (which may be `out` itself).
@@ -119,15 +160,95 @@ class TransferStage:
             out = density
         return int(
             self._kernel(
-                density, out, self._work, self._disc, self._c, self._scale_args
+                density,
+                out,
+                self._work,
+                self._disc,
+                self._c,
+                self._scale_args,
+                self._domain_args,
             )
         )
 
 
-def _apply_transfer(density, dx, slope, mobility, **params) -> tuple[np.ndarray, int]:
-    """Check the arguments and run one transfer; return the result and Case-2 count."""
+class Domain:
+    """Which cells of a grid are inside: walls on axes that are not periodic, and a
+    container (a mask) on any grid."""
+
+    def __init__(
+        self,
+        shape: tuple[int, int],
+        periodic: tuple[bool, bool],
+        inside: np.ndarray | None,
+        pad: int,
+    ):
+        """
+        Args:
+            shape (tuple): Number of grid points (n0, n1)
+            periodic (tuple): Whether each axis is periodic
+            inside (:class:`~numpy.ndarray`, optional): The container's mask
+            pad (int): Width of the halo around the grid (the disc's reach)
+        """
+        self.periodic = tuple(bool(p) for p in periodic)
+        self.inside = None if inside is None else np.asarray(inside, dtype=bool)
+        if self.inside is not None and self.inside.shape != tuple(shape):
+            msg = f"The mask has shape {self.inside.shape}, not the grid's {shape}"
+            raise ValueError(msg)
+        self.shape, self.pad = tuple(shape), pad
+        self.walled = not all(self.periodic) or self.inside is not None
+        """bool: whether some cells (a halo on a wall axis included) are outside"""
+
+    @property
+    def mask(self) -> np.ndarray:
+        """:class:`~numpy.ndarray`: True for the cells inside, of the grid's shape"""
+        return np.ones(self.shape, bool) if self.inside is None else self.inside
+
+    def padded_mask(self) -> np.ndarray:
+        """The mask with a halo of `pad` cells: periodic images on periodic axes,
+        outside (False) on wall axes."""
+        mask = self.mask
+        for axis, periodic in enumerate(self.periodic):
+            width = [(0, 0), (0, 0)]
+            width[axis] = (self.pad, self.pad)
+            mode = "wrap" if periodic else "constant"
+            mask = np.pad(mask, width, mode=mode)
+        return mask
+
+    def sizes(self, disc: Disc, dtype: DTypeLike) -> np.ndarray:
+        """S(N(r)) / dx^2 of every site: the weights of its neighbours inside, summed
+        in the disc's order (the kernel's), in `dtype`; zero outside."""
+        padded, pad = self.padded_mask(), self.pad
+        n0, n1 = self.shape
+        total = np.zeros(self.shape, dtype)
+        zero = np.zeros((), dtype)
+        weights = disc.weights.astype(dtype)
+        for di, dj, weight in zip(disc.di, disc.dj, weights, strict=True):
+            neighbour = padded[pad + di : pad + di + n0, pad + dj : pad + dj + n1]
+            total += np.where(neighbour, weight, zero)
+        return np.where(self.mask, total, zero)
+
+    def kernel_args(self) -> tuple:
+        """The kernel's `domain`: padded cells and sites outside (empty if none)."""
+        if not self.walled:
+            return ()
+        rows, cols = np.nonzero(~self.padded_mask())
+        site_rows, site_cols = np.nonzero(~self.mask)
+        return tuple(a.astype(np.int64) for a in (rows, cols, site_rows, site_cols))
+
+
+def _apply_transfer(
+    density, dx, slope, mobility, periodic, container, **params
+) -> tuple[np.ndarray, int, int]:
+    """Check the arguments and run one transfer.
+
+    Returns:
+        tuple: the result, the Case-2 count and the number of sites inside
+    """
     data = np.ascontiguousarray(check_density(density))
     dx = check_finite_number(dx, "dx", minimum=0, strict=True)
+    periodic = check_periodic(periodic)
+    inside = check_mask(container, data.shape)
+    check_outside_empty(data, inside)
     stage = TransferStage(
         data.shape,
         dx,
@@ -135,9 +256,12 @@ def _apply_transfer(density, dx, slope, mobility, **params) -> tuple[np.ndarray,
         slope=slope,
         mobility=mobility,
         dtype=data.dtype,
+        periodic=periodic,
+        inside=inside,
     )
     out = np.empty_like(data)
-    return out, stage(data, out)
+    sites = data.size if inside is None else int(inside.sum())
+    return out, stage(data, out), sites
 
 
 def transfer(
@@ -151,11 +275,13 @@ def transfer(
     slope: Callable = paper_slope,
     mobility: Callable = paper_mobility,
     disc: str = "lattice",
+    periodic: bool | tuple[bool, bool] = True,
+    container: np.ndarray | None = None,
 ) -> np.ndarray:
-    """The density after the first stage (grain transfer) on a periodic grid.
+    """The density after the first stage (grain transfer) on a grid.
 
     Args:
-        density (:class:`~numpy.ndarray`): Periodic 2-D density sigma_n
+        density (:class:`~numpy.ndarray`): 2-D density sigma_n
         alpha (float): Transfer strength (> 0)
         epsilon (float): Mobility exponent
         radius (float): Radius R of the interaction region (in units of dx)
@@ -164,6 +290,10 @@ def transfer(
         slope (callable): Slope function ``slope(x, c)``
         mobility (callable): Mobility function ``mobility(status, epsilon)``
         disc (str): Discretization of the disc, "lattice" or "area"
+        periodic (bool or tuple): Whether each axis is periodic (one value for both);
+            an axis that is not has walls at both ends
+        container (:class:`~numpy.ndarray`, optional): Boolean mask of the cells
+            inside (True); the cells outside must hold no grains
 
     Returns:
         :class:`~numpy.ndarray`: the density sigma'_{n+1}, of the input's type if it
@@ -171,7 +301,9 @@ def transfer(
     """
     params = {"alpha": alpha, "epsilon": epsilon, "radius": radius, "c": c}
     params["disc"] = disc
-    return _apply_transfer(density, dx, slope, mobility, **params)[0]
+    return _apply_transfer(density, dx, slope, mobility, periodic, container, **params)[
+        0
+    ]
 
 
 def case2_fraction(
@@ -185,6 +317,8 @@ def case2_fraction(
     slope: Callable = paper_slope,
     mobility: Callable = paper_mobility,
     disc: str = "lattice",
+    periodic: bool | tuple[bool, bool] = True,
+    container: np.ndarray | None = None,
 ) -> float:
     """Fraction of sites whose grains all leave (Case 2) in the next transfer.
 
@@ -200,11 +334,16 @@ def case2_fraction(
         slope (callable): Slope function ``slope(x, c)``
         mobility (callable): Mobility function ``mobility(status, epsilon)``
         disc (str): Discretization of the disc, "lattice" or "area"
+        periodic (bool or tuple): Whether each axis is periodic (one value for both)
+        container (:class:`~numpy.ndarray`, optional): Boolean mask of the cells
+            inside (True)
 
     Returns:
-        float: the fraction in [0, 1]
+        float: the fraction in [0, 1] of the sites inside
     """
     params = {"alpha": alpha, "epsilon": epsilon, "radius": radius, "c": c}
     params["disc"] = disc
-    _, case2 = _apply_transfer(density, dx, slope, mobility, **params)
-    return case2 / np.size(density)
+    _, case2, sites = _apply_transfer(
+        density, dx, slope, mobility, periodic, container, **params
+    )
+    return case2 / sites
