@@ -32,7 +32,7 @@ def noisy_flat(
     """A uniform field with uniform deviations in [-noise, noise] (any real mean).
 
     Args:
-        grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+        grid (:class:`~pde.grids.CartesianGrid`): 2-D grid, periodic or with walls
         mean (float): The uniform value
         noise (float): Half-width of the deviations (>= 0)
         seed (int, optional): Seed of a new random generator
@@ -43,7 +43,7 @@ def noisy_flat(
     Returns:
         :class:`~pde.fields.ScalarField`: the field
     """
-    check_grid(grid)
+    check_grid(grid, walls=True)
     mean = check_finite_number(mean, "mean")
     noise = check_finite_number(noise, "noise", minimum=0)
     rng = random_generator(seed, rng)

@@ -62,7 +62,8 @@ def test_initial_state_is_reproducible_and_accepted(model):
 
 
 def test_check_state_refuses_non_finite_data_and_non_periodic_grids(model):
-    """A state with nan, and one on a grid with walls, are refused with a ValueError."""
+    """A state with nan is refused with a ValueError; one on a grid with walls too,
+    except by the granular map, which has walls."""
     eq, state_args, _ = model
     state = eq.initial_state(grid(), seed=0, **state_args)
     state.data[..., 3, 4] = np.nan
@@ -75,6 +76,9 @@ def test_check_state_refuses_non_finite_data_and_non_periodic_grids(model):
         if not isinstance(state, pde.FieldCollection)
         else pde.FieldCollection([pde.ScalarField(walled, d) for d in state.data])
     )
+    if isinstance(eq, pdegran.GranularPDE):
+        eq.check_state(moved)
+        return
     with pytest.raises(ValueError, match="periodic"):
         eq.check_state(moved)
 

@@ -7,7 +7,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ... import paper
-from ...core.validation import check_density, check_grid
+from ...core.validation import (
+    check_container,
+    check_container_spec,
+    check_density,
+    check_grid,
+    check_outside_empty,
+)
 from ...initial import initial_state
 from ..base import MapPDE
 from .condition import Condition
@@ -40,6 +46,12 @@ class GranularPDE(MapPDE):
     ``conditions[n % len(conditions)]``, with n absolute, so a continued run keeps the
     phase of an alternating cycle. See
     :class:`~pdegran.models.granular.transfer.TransferStage` for the transfer rule.
+
+    The grid may have walls (an axis that is not periodic: a box, a channel) and the
+    model a container (a mask of the cells inside, or a circular cell): the
+    interaction region of a site holds only the cells inside, normalized per site;
+    cells outside hold no grains, and no grain crosses a wall or the container's
+    boundary in either stage (see the docs' page on walls and containers).
     """
 
     condition_class = Condition
@@ -56,9 +68,10 @@ class GranularPDE(MapPDE):
         slope: Callable = paper_slope,
         mobility: Callable = paper_mobility,
         disc: str = "lattice",
-        diffusion_method: str = "spectral",
+        diffusion_method: str | None = None,
         diffusion_steps: int | None = None,
         diffusion_options: dict[str, Any] | None = None,
+        container: str | np.ndarray | None = None,
     ):
         """
         Args:
@@ -78,12 +91,15 @@ class GranularPDE(MapPDE):
                 inside the circle), see :mod:`~pdegran.models.granular.disc`
             diffusion_method (str): How the diffusion stage is solved, for the
                 conditions that do not choose: ``"spectral"`` (exact for the
-                continuum equation, the paper's Eq. 3), ``"spectral-fd"`` (exact for
-                py-pde's finite-difference Laplacian on the grid), or py-pde's solvers
-                on :class:`~pde.DiffusionPDE` over one step: ``"euler"``,
+                continuum equation, the paper's Eq. 3; the default without a
+                container), ``"spectral-fd"`` (exact for py-pde's finite-difference
+                Laplacian on the grid), or py-pde's solvers on
+                :class:`~pde.DiffusionPDE` over one step: ``"euler"``,
                 ``"runge-kutta"`` (classical RK4), ``"implicit"``,
                 ``"crank-nicolson"`` (both iterate to a fixed point per substep) and
-                ``"scipy"`` (:func:`scipy.integrate.solve_ivp`, BDF by default). See
+                ``"scipy"`` (:func:`scipy.integrate.solve_ivp`, BDF by default); in a
+                container ``"container-exact"`` (the default there) or
+                ``"container-explicit"``. See
                 :mod:`pdegran.models.granular.diffusion` for their stability bounds.
             diffusion_steps (int, optional): Substeps per map step for py-pde's
                 solvers (needed by "euler", "runge-kutta", "implicit" and
@@ -98,6 +114,10 @@ class GranularPDE(MapPDE):
                 ``explicit_fraction`` for "crank-nicolson" (None: none where its
                 iteration converges fast, else the least that makes it converge);
                 ``method`` ("BDF"), ``rtol`` (1e-3) and ``atol`` (1e-6) for "scipy"
+            container (str or :class:`~numpy.ndarray`, optional): The cells that
+                hold grains: a boolean array of the grid's shape (True = inside,
+                indexed like ``field.data``) or ``"circle"``, the cells whose centres
+                lie within half the grid's shorter side of its centre
         """
         if conditions is None:
             if alpha is None or epsilon is None:
@@ -107,6 +127,9 @@ class GranularPDE(MapPDE):
         elif alpha is not None or epsilon is not None:
             msg = "Give either alpha and epsilon or conditions, not both"
             raise ValueError(msg)
+        self.container = check_container_spec(container)
+        if diffusion_method is None:
+            diffusion_method = "spectral" if container is None else "container-exact"
         # the model's values go through Condition's checks, too
         defaults = Condition(
             alpha=1,
@@ -151,6 +174,7 @@ class GranularPDE(MapPDE):
             "diffusion_method": self.diffusion_method,
             "diffusion_steps": self.diffusion_steps,
             "diffusion_options": dict(self.diffusion_options),
+            "container": container_value(self.container),
         }
 
     def __repr__(self) -> str:
@@ -168,21 +192,27 @@ class GranularPDE(MapPDE):
             func = getattr(self, name)
             if func is not default:
                 args.append(f"{name}={function_name(func)}")
-        if self.diffusion_method != "spectral":
+        default_method = "spectral" if self.container is None else "container-exact"
+        if self.diffusion_method != default_method:
             args.append(f"diffusion_method={self.diffusion_method!r}")
         if self.diffusion_steps is not None:
             args.append(f"diffusion_steps={self.diffusion_steps}")
         if self.diffusion_options:
             args.append(f"diffusion_options={self.diffusion_options!r}")
+        if isinstance(self.container, str):
+            args.append(f"container={self.container!r}")
+        elif self.container is not None:
+            args.append(f"container=<mask of {int(self.container.sum())} cells>")
         return f"{self.__class__.__name__}({', '.join(args)})"
 
     def check_state(self, state: ScalarField) -> None:
         """Check that the map can advance `state` with these conditions.
 
-        The grid (2-D, periodic, square cells), the density (finite, non-negative,
-        float64 or float32) and the parameters that depend on the grid (the disc fits
-        it, enough substeps for the second stage's method) are checked; nothing is
-        compiled.
+        The grid (2-D, periodic or with walls, square cells), the container (its
+        mask fits the grid and is not empty, no grains outside), the density (finite,
+        non-negative, float64 or float32) and the parameters that depend on the grid
+        (the disc fits it, enough substeps for the second stage's method, a method
+        that can diffuse in this domain) are checked; nothing is compiled.
 
         Args:
             state (:class:`~pde.fields.ScalarField`): The density
@@ -202,7 +232,8 @@ class GranularPDE(MapPDE):
         """The paper's initial state: a flat layer with uniform noise.
 
         Args:
-            grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+            grid (:class:`~pde.grids.CartesianGrid`): 2-D grid (periodic or with
+                walls)
             seed (int, optional): Seed of a new random generator
             rng (:class:`~numpy.random.Generator`, optional): Generator to use instead
             mean (float): Mean density sigma_0
@@ -211,11 +242,27 @@ class GranularPDE(MapPDE):
 
         Returns:
             :class:`~pde.fields.ScalarField`: the density (as
-            :func:`~pdegran.initial_state`)
+            :func:`~pdegran.initial_state`), zero outside the container
         """
-        return initial_state(
+        state = initial_state(
             grid, mean=mean, noise=noise, seed=seed, rng=rng, dtype=dtype
         )
+        inside = self.inside(grid)
+        if inside is not None:
+            state.data[~inside] = 0
+        return state
+
+    def inside(self, grid: CartesianGrid) -> np.ndarray | None:
+        """The container's mask on `grid` (True = inside), None without a container.
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`): The grid of the density
+
+        Returns:
+            :class:`~numpy.ndarray`: read-only boolean mask indexed like the data
+        """
+        check_grid(grid, walls=True)
+        return check_container(self.container, grid)
 
     def linear_growth(self, grid: CartesianGrid) -> np.ndarray:
         """The factor by which one cycle of the conditions multiplies each mode.
@@ -281,16 +328,19 @@ class GranularPDE(MapPDE):
         Returns:
             list: a (transfer, diffusion) pair per condition
         """
-        dx = check_grid(state.grid)
+        dx = check_grid(state.grid, walls=True)
+        inside = self.inside(state.grid)
         dtype = check_density(state.data).dtype
         if state.data.dtype != dtype:
             msg = f"The state's data must be float64 or float32, not {state.dtype}"
             raise ValueError(msg)
-        shape = state.grid.shape
-        functions = {"slope": self.slope, "mobility": self.mobility}
+        check_outside_empty(state.data, inside)
+        shape, periodic = state.grid.shape, tuple(state.grid.periodic)
+        options = {"slope": self.slope, "mobility": self.mobility, "dtype": dtype}
+        options |= {"periodic": periodic, "inside": inside}
         return [
             (
-                TransferStage(shape, dx, cond, dtype=dtype, **functions),
+                TransferStage(shape, dx, cond, **options),
                 self.diffusion_stage(state, dx, cond),
             )
             for cond in self.conditions
@@ -307,7 +357,10 @@ class GranularPDE(MapPDE):
         """
         shape, dtype = state.grid.shape, state.data.dtype
         settings = (cond.diffusion, cond.diffusion_method, cond.diffusion_steps)
-        key = ("diffusion_stage", shape, dx, dtype.str, settings, config_key())
+        periodic = tuple(state.grid.periodic)
+        inside = self.inside(state.grid)
+        where = (periodic, None if inside is None else inside.tobytes())
+        key = ("diffusion_stage", shape, dx, dtype.str, settings, where, config_key())
         stage = self._cache.get(key)
         if stage is None:
             stage = DiffusionStage(
@@ -318,6 +371,8 @@ class GranularPDE(MapPDE):
                 steps=cond.diffusion_steps,
                 options=options_for(cond.diffusion_method, self.diffusion_options),
                 dtype=dtype,
+                periodic=periodic,
+                inside=inside,
             )
             self._cache[key] = stage
         stage.check_state(state.data)
@@ -349,8 +404,21 @@ class GranularPDE(MapPDE):
         return [make_step(*stages) for stages in self.make_stages(state)]
 
     def step_info(self, result: int, state: ScalarField) -> dict[str, Any]:
-        """The fraction of sites in Case 2 at the last step."""
-        return {"case2_fraction": result / state.data.size}
+        """The fraction of the sites inside that are in Case 2 at the last step."""
+        if self.container is None:
+            return {"case2_fraction": result / state.data.size}
+        key = ("sites inside", state.grid.shape, tuple(state.grid.axes_bounds))
+        if key not in self._cache:
+            self._cache[key] = int(self.inside(state.grid).sum())
+        return {"case2_fraction": result / self._cache[key]}
+
+
+def container_value(container: str | np.ndarray | None) -> str | list | None:
+    """The container as a JSON-native value: its name, or the mask's rows as strings
+    of 0 and 1 (None without a container)."""
+    if container is None or isinstance(container, str):
+        return container
+    return ["".join("1" if cell else "0" for cell in row) for row in container]
 
 
 def function_name(func: Callable) -> str:

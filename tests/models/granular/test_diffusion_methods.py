@@ -38,6 +38,8 @@ SETTINGS = {
     "implicit": {"steps": 16, "options": NUMPY},
     "crank-nicolson": {"steps": 4, "options": NUMPY},
     "scipy": {"options": NUMPY},
+    "container-exact": {},
+    "container-explicit": {"steps": 8},
 }
 
 

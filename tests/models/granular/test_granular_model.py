@@ -89,11 +89,6 @@ def test_bad_model_parameters(kwargs, match):
 @pytest.mark.parametrize(
     ("make_grid", "match"),
     [
-        (lambda: pde.CartesianGrid([[0, 32], [0, 32]], 32, periodic=False), "periodic"),
-        (
-            lambda: pde.CartesianGrid([[0, 32], [0, 32]], 32, periodic=[True, False]),
-            "periodic",
-        ),
         (lambda: pde.CartesianGrid([[0, 32], [0, 16]], 32, periodic=True), "same on"),
         (lambda: pde.CartesianGrid([[0, 32]], 32, periodic=True), "2-D"),
         (lambda: pde.PolarSymGrid(10, 32), "CartesianGrid"),

@@ -32,6 +32,8 @@ class DiffusionMethod(ABC):
     """dict: for each option a function ``check(value, name) -> value``"""
     uses_steps: ClassVar[bool] = False
     """bool: whether the method takes `diffusion_steps` substeps"""
+    in_container: ClassVar[bool] = False
+    """bool: whether the method can diffuse in a container (no flux to cells outside)"""
 
     _methods: ClassVar[dict[str, type[DiffusionMethod]]] = {}
 
@@ -49,6 +51,8 @@ class DiffusionMethod(ABC):
         steps: int | None = None,
         options: Mapping[str, Any] | None = None,
         dtype: Any = np.float64,
+        periodic: tuple[bool, bool] = (True, True),
+        inside: np.ndarray | None = None,
     ):
         """
         Args:
@@ -60,6 +64,10 @@ class DiffusionMethod(ABC):
             options (dict, optional): The method's options (see
                 :attr:`default_options`)
             dtype: Data type of the densities, float64 or float32
+            periodic (tuple): Whether each axis is periodic; an axis that is not has
+                walls at both ends, through which no grains flow
+            inside (:class:`~numpy.ndarray`, optional): The container, a boolean
+                mask of `shape` (True = inside): no flux to the cells outside
         """
         self.shape = tuple(shape)
         self.dx = dx
@@ -67,6 +75,29 @@ class DiffusionMethod(ABC):
         self.steps = steps
         self.options = self.check_options(options or {})
         self.dtype = check_dtype(dtype)
+        self.periodic = tuple(bool(wraps) for wraps in periodic)
+        self.inside = inside
+        self.check_domain()
+
+    @property
+    def walls(self) -> bool:
+        """bool: whether an axis has walls (is not periodic)"""
+        return not all(self.periodic)
+
+    def check_domain(self) -> None:
+        """Refuse a domain the method cannot handle (a container, unless it can)."""
+        if self.inside is not None and not self.in_container:
+            names = ", ".join(
+                repr(name)
+                for name, cls in DiffusionMethod._methods.items()
+                if cls.in_container
+            )
+            msg = (
+                f"diffusion_method={self.name!r} cannot diffuse in a container (it "
+                f"knows only walls and periodic axes, not the cells outside): use "
+                f"{names}"
+            )
+            raise ValueError(msg)
 
     @classmethod
     def check_options(cls, options: Mapping[str, Any]) -> dict[str, Any]:

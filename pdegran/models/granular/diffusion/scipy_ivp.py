@@ -26,6 +26,7 @@ import numpy as np
 
 from ....core.validation import one_of, positive_number
 from .solvers import SolverDiffusion
+from .container import finite_volume_laplacian
 from .symbol import laplacian_matrix
 
 SPARSE_LU_MAX_SITES = {"BDF": 128 * 128, "Radau": 32 * 32}
@@ -86,7 +87,11 @@ class ScipyDiffusion(SolverDiffusion):
         """solve_ivp's method, tolerances and, for stiff methods, the Jacobian."""
         options = {key: self.options[key] for key in ("method", "rtol", "atol")}
         if options["method"] in SPARSE_LU_MAX_SITES:
-            options["jac"] = self.diffusion * laplacian_matrix(self.shape, self.dx)
+            if self.walls:  # py-pde's Neumann 5-point Laplacian, checked in tests
+                matrix = finite_volume_laplacian(self.shape, self.dx, self.periodic)
+            else:
+                matrix = laplacian_matrix(self.shape, self.dx)
+            options["jac"] = self.diffusion * matrix
         return options
 
     def absolute_tolerance(self, density) -> tuple[str, float]:

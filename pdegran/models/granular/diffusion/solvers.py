@@ -27,7 +27,7 @@ from pde.solvers.base import SolverBase
 from ....core.validation import one_of
 from ...base import MapStepError
 from .base import DiffusionMethod
-from .symbol import periodic_grid, stiffest_eigenvalue
+from .symbol import boundary_conditions, domain_grid, stiffest_eigenvalue
 
 _logger = logging.getLogger(__name__)
 
@@ -96,7 +96,7 @@ class SolverDiffusion(DiffusionMethod):
     @functools.cached_property
     def stiffest(self) -> float:
         """float: ``max |lambda|`` of py-pde's Laplacian on this grid"""
-        return stiffest_eigenvalue(self.shape, self.dx)
+        return stiffest_eigenvalue(self.shape, self.dx, self.periodic)
 
     @property
     def label(self) -> str:
@@ -164,9 +164,10 @@ class SolverDiffusion(DiffusionMethod):
 
     def _build(self) -> None:
         """Create py-pde's solver and its stepper (numba compiles it here)."""
-        grid = periodic_grid(self.shape, self.dx)
+        grid = domain_grid(self.shape, self.dx, self.periodic)
         self._field = ScalarField(grid, dtype=self.dtype)
-        eq = DiffusionPDE(diffusivity=self.diffusion, bc="periodic")
+        bc = boundary_conditions(self.periodic)  # no flux through walls
+        eq = DiffusionPDE(diffusivity=self.diffusion, bc=bc)
         self.solver = SolverBase.from_name(
             self.name, eq, backend=self.backend, **self.solver_options()
         )

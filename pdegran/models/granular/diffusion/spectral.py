@@ -8,6 +8,14 @@ Laplacian on this grid (the exact solution of the semi-discrete equation that py
 solvers integrate, so that their error against it is their time-stepping error
 alone). Both conserve the mean exactly in exact arithmetic and cost two FFTs, which
 run compiled (``_spectral_kernel``, rocket-fft) in the density's type.
+
+On a grid with walls no grain crosses a wall (zero flux): the modes of a wall axis are
+those of the orthonormal DCT-II, :math:`\\cos(k (x - x_0))` with :math:`k = \\pi m / L`,
+m = 0 ... N - 1, and the transform is the DCT-II on wall axes and the real FFT on
+periodic ones (:func:`scipy.fft.dctn`, :func:`scipy.fft.rfftn`). ``"spectral"`` then
+multiplies by :math:`e^{-D t_d k^2}`, ``"spectral-fd"`` by the exponential of the
+5-point Neumann symbol :math:`2 (\\cos(\\pi m / N) - 1) / dx^2` per wall axis. Neither
+can diffuse in a container (its modes are no cosines): they refuse one.
 """
 
 from __future__ import annotations
@@ -19,28 +27,42 @@ import numpy as np
 from ....core.fourier import wavenumbers_squared
 from ._spectral_kernel import diffuse_spectral
 from .base import DiffusionMethod
-from .symbol import laplacian_symbol
+from .symbol import (
+    forward_transform,
+    inverse_transform,
+    laplacian_symbol,
+    walled_symbol,
+)
 
 
 class FourierDiffusion(DiffusionMethod):
     """Multiply the real FFT by :math:`e^{D t_d \\lambda(\\vec k)}` (base class).
 
     Subclasses give the symbol :math:`\\lambda(\\vec k) \\le 0` on the grid's
-    frequencies.
+    frequencies; with walls, on the modes of the DCT-II and FFT
+    (:func:`~pdegran.models.granular.diffusion.symbol.forward_transform`).
     """
 
     def __init__(self, shape, dx, diffusion, **kwargs):
         super().__init__(shape, dx, diffusion, **kwargs)
-        factor = np.exp(diffusion * self.symbol())
-        self._factor = factor.astype(self.dtype, copy=False)
+        symbol = self.walled_symbol() if self.walls else self.symbol()
+        self._factor = np.exp(diffusion * symbol).astype(self.dtype, copy=False)
 
     @abstractmethod
     def symbol(self) -> np.ndarray:
         """The symbol in the layout of :func:`scipy.fft.rfft2`."""
 
+    @abstractmethod
+    def walled_symbol(self) -> np.ndarray:
+        """The symbol on a grid with walls, in the layout of its transform."""
+
     def __call__(self, density: np.ndarray) -> None:
-        """Diffuse `density` in place (compiled transforms, in the density's type)."""
-        diffuse_spectral(density, self._factor)
+        """Diffuse `density` in place (in the density's type)."""
+        if not self.walls:  # compiled transforms
+            diffuse_spectral(density, self._factor)
+            return
+        spectrum = forward_transform(density, self.periodic) * self._factor
+        density[...] = inverse_transform(spectrum, self.periodic, self.shape)
 
 
 class SpectralDiffusion(FourierDiffusion):
@@ -55,6 +77,10 @@ class SpectralDiffusion(FourierDiffusion):
     def symbol(self) -> np.ndarray:
         """The continuum symbol :math:`-k^2`."""
         return -wavenumbers_squared(self.shape, self.dx)
+
+    def walled_symbol(self) -> np.ndarray:
+        """:math:`-k^2` with :math:`k = \\pi m / L` on the wall axes."""
+        return walled_symbol(self.shape, self.dx, self.periodic, stencil=False)
 
 
 class StencilSpectralDiffusion(FourierDiffusion):
@@ -72,3 +98,7 @@ class StencilSpectralDiffusion(FourierDiffusion):
     def symbol(self) -> np.ndarray:
         """The symbol of py-pde's Laplacian."""
         return laplacian_symbol(self.shape, self.dx)
+
+    def walled_symbol(self) -> np.ndarray:
+        """The 5-point Neumann symbol, checked against py-pde's operator."""
+        return walled_symbol(self.shape, self.dx, self.periodic, stencil=True)

@@ -1,7 +1,8 @@
 """The second stage of the map: diffusion over the time t_d.
 
 :class:`DiffusionStage` holds the chosen method for one grid and one condition, ready
-to run; :func:`diffuse` applies it once to a plain periodic 2-D array.
+to run; :func:`diffuse` applies it once to a plain 2-D array (periodic, with walls or in
+a container).
 """
 
 from __future__ import annotations
@@ -14,6 +15,9 @@ from ....core.validation import (
     check_density,
     check_dtype,
     check_finite_number,
+    check_mask,
+    check_outside_empty,
+    check_periodic,
     positive_count,
 )
 from .base import DiffusionMethod, method_class
@@ -38,6 +42,8 @@ class DiffusionStage:
         steps: int | None = None,
         options: dict[str, Any] | None = None,
         dtype: Any = np.float64,
+        periodic: tuple[bool, bool] = (True, True),
+        inside: np.ndarray | None = None,
     ):
         """
         Args:
@@ -46,10 +52,13 @@ class DiffusionStage:
             diffusion (float): The product D t_d (>= 0)
             method (str): The diffusion method (``"spectral"``, ``"spectral-fd"``,
                 ``"euler"``, ``"runge-kutta"``, ``"implicit"``,
-                ``"crank-nicolson"``, ``"scipy"``)
+                ``"crank-nicolson"``, ``"scipy"``; in a container
+                ``"container-exact"`` or ``"container-explicit"``)
             steps (int, optional): Substeps per map step, for py-pde's solvers
             options (dict, optional): Options of the method (only its own)
             dtype: Data type of the densities, float64 or float32
+            periodic (tuple): Whether each axis is periodic (else walls at its ends)
+            inside (:class:`~numpy.ndarray`, optional): The container's mask
         """
         self.shape = tuple(shape)
         self.diffusion = diffusion
@@ -62,6 +71,8 @@ class DiffusionStage:
             steps=steps,
             options=options,
             dtype=check_dtype(dtype),
+            periodic=periodic,
+            inside=inside,
         )
         """:class:`~pdegran.models.granular.diffusion.base.DiffusionMethod`: the
         method"""
@@ -86,6 +97,8 @@ def smallest_diffusion_steps(
     diffusion: float,
     *,
     options: dict[str, Any] | None = None,
+    periodic: bool | tuple[bool, bool] = True,
+    container: np.ndarray | None = None,
 ) -> int:
     """The fewest `diffusion_steps` that `method` admits on this grid.
 
@@ -100,6 +113,8 @@ def smallest_diffusion_steps(
         dx (float): Grid spacing
         diffusion (float): The product D t_d (> 0)
         options (dict, optional): Options of the method
+        periodic (bool or tuple): Whether each axis is periodic (else walls)
+        container (:class:`~numpy.ndarray`, optional): The container's mask
 
     Returns:
         int: the smallest admissible number of substeps
@@ -107,7 +122,9 @@ def smallest_diffusion_steps(
     cls = method_class(method)
     if not cls.uses_steps:
         return 1
-    probe = cls(tuple(shape), dx, diffusion, options=options, build=False)
+    domain = {"periodic": check_periodic(periodic)}
+    domain["inside"] = check_mask(container, tuple(shape))
+    probe = cls(tuple(shape), dx, diffusion, options=options, build=False, **domain)
     return probe.smallest_steps() if probe.steps_required else 1
 
 
@@ -119,22 +136,31 @@ def diffuse(
     method: str = "spectral",
     steps: int | None = None,
     options: dict[str, Any] | None = None,
+    periodic: bool | tuple[bool, bool] = True,
+    container: np.ndarray | None = None,
 ) -> np.ndarray:
-    """The density after the second stage on a periodic grid.
+    """The density after the second stage.
 
     Args:
-        density (:class:`~numpy.ndarray`): Periodic 2-D density (float64 or float32,
-            which the result keeps; other types become float64)
+        density (:class:`~numpy.ndarray`): 2-D density (float64 or float32, which the
+            result keeps; other types become float64)
         diffusion (float): The product D t_d (>= 0)
         dx (float): Grid spacing
         method (str): The diffusion method, by default the exact spectral solution
         steps (int, optional): Substeps per map step, for py-pde's solvers
         options (dict, optional): Options of the method
+        periodic (bool or tuple): Whether each axis is periodic (one value for
+            both); an axis that is not has walls at both ends (no flux)
+        container (:class:`~numpy.ndarray`, optional): Boolean mask of the cells
+            inside (True); no flux to those outside, which must be empty
 
     Returns:
         :class:`~numpy.ndarray`: the diffused density
     """
     check_density(density)
+    periodic = check_periodic(periodic)
+    inside = check_mask(container, np.shape(density))
+    check_outside_empty(density, inside)
     dtype = np.float32 if np.asarray(density).dtype == np.float32 else np.float64
     data = np.array(density, dtype=dtype)
     dx = check_finite_number(dx, "dx", minimum=0, strict=True)
@@ -147,6 +173,8 @@ def diffuse(
         steps=steps,
         options=options,
         dtype=dtype,
+        periodic=periodic,
+        inside=inside,
     )
     stage.check_state(data)
     stage(data)
