@@ -211,9 +211,9 @@ def test_container_explicit_refuses_unstable_substeps(rng):
 )
 def test_methods_that_know_no_container_refuse_one(rng, method):
     """The FFT and DCT methods and py-pde's solvers refuse a container clearly."""
-    density, mask = circle_state(rng, 8)
+    _, mask = circle_state(rng, 8)
     settings = SETTINGS[method]
-    with pytest.raises(ValueError, match="cannot diffuse in a container.*container-"):
+    with pytest.raises(ValueError, match=r"cannot diffuse in a container.*container-"):
         DiffusionStage(
             mask.shape,
             1.0,

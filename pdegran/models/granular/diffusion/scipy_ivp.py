@@ -25,8 +25,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ....core.validation import one_of, positive_number
-from .solvers import SolverDiffusion
 from .container import finite_volume_laplacian
+from .solvers import SolverDiffusion
 from .symbol import laplacian_matrix
 
 SPARSE_LU_MAX_SITES = {"BDF": 128 * 128, "Radau": 32 * 32}
