@@ -23,6 +23,10 @@ machine affects all candidates alike) and the medians of the per-round ratios:
    first stage with 512-bit vectors against it: the same code in processes run in
    turn, one with LLVM's preference for 256-bit vectors switched off
    (``NUMBA_CPU_FEATURES=<host features>,-prefer-256-bit``, process-wide).
+8. Walls and containers (128^2, R = 6): the first stage and a full step in a box, a
+   channel and a circular cell against the periodic grid (the box's full step
+   diffuses by the DCT, the cell's by "container-exact" and by "container-explicit"
+   with the fewest stable substeps).
 
 On one numba thread the clock is the process's CPU time, which a shared machine's
 other jobs do not inflate by descheduling it; on more, wall time.
@@ -503,6 +507,53 @@ def table_vector_width(rounds, size=128, radius=6.0, turns=3):
         )
 
 
+def table_walls(rounds, size=128, radius=6.0):
+    """Section 8: walls and containers against the periodic grid."""
+    print(
+        f"\n8. walls and containers against the periodic grid, {size}^2, R = {radius:g}"
+    )
+    periodic = patterned_state(size)
+    domains = {
+        "periodic": ([True, True], None, None),
+        "box": ([False, False], None, None),
+        "channel": ([True, False], None, None),
+        "circle, container-exact": ([False, False], "circle", None),
+        "circle, container-explicit": ([False, False], "circle", "container-explicit"),
+    }
+    stages, steps = {}, {}
+    for name, (walls, container, method) in domains.items():
+        grid = pde.CartesianGrid([[0, size], [0, size]], size, periodic=walls)
+        options = {"diffusion_method": method} if method else {}
+        if method == "container-explicit":
+            options["diffusion_steps"] = 15  # the fewest stable at D t_d = 3.65
+        eq = pdegran.GranularPDE(
+            alpha=3, epsilon=-3, radius=radius, container=container, **options
+        )
+        data = periodic.data.copy()
+        inside = eq.inside(grid)
+        if inside is not None:
+            data[~inside] = 0
+        state = pde.ScalarField(grid, data)
+        transfer, _ = eq.make_stages(state)[0]
+        step = eq.make_steps(state)[0]
+        out = np.empty_like(data)
+        stages[name] = lambda t=transfer, d=data, o=out: t(d, o)
+        steps[name] = lambda s=step, d=data: run_steps(s, d.copy(), 2)
+    first = InTurn(stages, rounds)
+    full = InTurn(steps, rounds)
+    print(
+        f"   {'domain':<28} {'stage 1':>9} {'/periodic':>9} {'full step':>10} "
+        f"{'/periodic':>9}"
+    )
+    for name in domains:
+        print(
+            f"   {name:<28} {first.median(name) * 1e3:>7.3f}ms "
+            f"{first.ratio(name, 'periodic'):>9.2f} "
+            f"{full.median(name) / 2 * 1e3:>8.3f}ms "
+            f"{full.ratio(name, 'periodic'):>9.2f}"
+        )
+
+
 def main() -> None:
     """Print all tables."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -512,7 +563,7 @@ def main() -> None:
     parser.add_argument("--threads", type=int, default=0)
     parser.add_argument("--thread-size", type=int, default=512)
     parser.add_argument(
-        "--sections", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6, 7]
+        "--sections", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6, 7, 8]
     )
     args = parser.parse_args()
     start = time.perf_counter()
@@ -529,6 +580,7 @@ def main() -> None:
         5: lambda: table_numpy(args.rounds),
         6: lambda: table_threads(args.threads, args.rounds, args.thread_size),
         7: lambda: table_vector_width(args.rounds),
+        8: lambda: table_walls(args.rounds),
     }
     for section in args.sections:
         if section != 6 or args.threads > 1:

@@ -232,3 +232,17 @@ def test_grains_outside_are_refused_by_diffuse(rng):
         pdegran.diffuse(
             density + 1, diffusion=1, method="container-exact", container=mask
         )
+
+
+@pytest.mark.parametrize("diffusion", [0.3, 3.65, 40.0])
+def test_container_exact_equals_expm_multiply(rng, diffusion):
+    """The Chebyshev series is scipy's expm_multiply of the same operator."""
+    from scipy.sparse.linalg import expm_multiply
+
+    density, mask = circle_state(rng)
+    out = pdegran.diffuse(
+        density, diffusion=diffusion, method="container-exact", container=mask
+    )
+    operator = diffusion * finite_volume_laplacian(mask.shape, 1.0, (True, True), mask)
+    expected = expm_multiply(operator, density.ravel()).reshape(mask.shape)
+    np.testing.assert_allclose(out, expected, rtol=0, atol=1e-12 * 20)

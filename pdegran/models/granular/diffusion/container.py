@@ -15,11 +15,17 @@ outside have empty rows and stay at zero. On a box with every cell inside it is
 py-pde's 5-point Laplacian with Neumann conditions.
 
 ``"container-exact"``
-    :math:`e^{D t_d L} \\sigma` applied exactly (to round-off) by
-    :func:`scipy.sparse.linalg.expm_multiply`. A cached eigendecomposition of L was
-    measured slower wherever it fits in memory: at 32^2 its setup took 1.6 s for
-    1.5 ms per step against 16 ms, at 64^2 it took 100 s and then 38 ms per step
-    against 33 ms (2 shared cores).
+    :math:`e^{D t_d L} \\sigma` applied exactly (to round-off) by its Chebyshev
+    series: with b = Gershgorin's bound on the spectrum of :math:`A = D t_d L` (in
+    [-b, 0]) and :math:`X = 2 A / b + 1` (spectrum in [-1, 1]),
+    :math:`e^{A} = \\sum_k{}' 2 e^{-b/2} I_k(b/2) T_k(X)`, truncated where the
+    coefficients fall below 1e-18 (39 terms at D t_d = 3.65, dx = 1); each term is
+    one sparse product on the cells inside. Every :math:`T_k(X)` keeps the mass, so
+    the series does to round-off. It equals
+    :func:`scipy.sparse.linalg.expm_multiply` to 1e-13 and measured 3.4 times faster
+    (19 ms against 65 ms per step in a circular cell of a 128^2 box); a cached
+    eigendecomposition of L was slower wherever it fits in memory (at 32^2 its setup
+    took 1.6 s, at 64^2 100 s and then 38 ms per step). 2 shared cores, 2026-12-17.
 ``"container-explicit"``
     explicit Euler substeps of the same operator, ``diffusion_steps`` of them, stable
     for :math:`D t_d / \\text{steps} \\cdot \\max|\\lambda| \\le 2`; the bound uses
@@ -32,13 +38,16 @@ from __future__ import annotations
 from typing import ClassVar
 
 import numpy as np
-from scipy import sparse
-from scipy.sparse.linalg import expm_multiply
+from scipy import sparse, special
 
 from .base import DiffusionMethod, smallest_count
 
 EULER_STABILITY_LIMIT = 2.0
 """float: explicit Euler is stable for h max|lambda| <= 2"""
+
+CHEBYSHEV_CUTOFF = 1e-18
+"""float: the Chebyshev series of the exponential stops where its coefficients fall
+below this (a relative contribution far below double precision's 1.1e-16)"""
 
 
 def finite_volume_laplacian(
@@ -91,12 +100,19 @@ class ContainerDiffusion(DiffusionMethod):
     def __init__(self, shape, dx, diffusion, **kwargs):
         super().__init__(shape, dx, diffusion, **kwargs)
         operator = finite_volume_laplacian(self.shape, dx, self.periodic, self.inside)
-        self.operator = (diffusion * operator).astype(self.dtype)
-        """:class:`scipy.sparse.csr_matrix`: D t_d L, in the density's type"""
+        inside = np.ones(self.shape, bool) if self.inside is None else self.inside
+        self._cells = np.nonzero(inside)
+        cells = np.flatnonzero(inside)
+        operator = operator[cells][:, cells]  # the cells inside only
+        self.operator = (diffusion * operator).astype(self.dtype).tocsr()
+        """:class:`scipy.sparse.csr_matrix`: D t_d L on the cells inside, in the
+        density's type"""
+        self.bound = float(2 * np.abs(self.operator.diagonal()).max())
+        """float: Gershgorin's bound b on max|lambda| of D t_d L"""
 
     def __call__(self, density: np.ndarray) -> None:
-        """Diffuse `density` in place (in its type)."""
-        density[...] = self.apply(density.ravel()).reshape(self.shape)
+        """Diffuse `density` in place (in its type); the outside stays as it is."""
+        density[self._cells] = self.apply(density[self._cells])
 
     def apply(self, values: np.ndarray) -> np.ndarray:
         """The flattened density after one map step."""
@@ -104,17 +120,34 @@ class ContainerDiffusion(DiffusionMethod):
 
 
 class ContainerExactDiffusion(ContainerDiffusion):
-    """:math:`e^{D t_d L}` of the container's finite-volume Laplacian, exactly."""
+    """:math:`e^{D t_d L}` of the container's finite-volume Laplacian, exactly (its
+    Chebyshev series to round-off)."""
 
     name = "container-exact"
 
     def __init__(self, shape, dx, diffusion, **kwargs):
         super().__init__(shape, dx, diffusion, **kwargs)
-        self._trace = float(self.operator.diagonal().sum())
+        half = self.bound / 2
+        # e^A = e^{-b/2} e^{(b/2) X}, and e^{c x} = I_0(c) + 2 sum_k I_k(c) T_k(x)
+        # beyond k ~ sqrt(2 c ln(1 / cutoff)) the coefficients fall as exp(-k^2 / 2c)
+        terms = np.arange(int(10 * np.sqrt(half)) + 50)
+        coefficients = 2 * special.ive(terms, half)
+        coefficients[0] /= 2
+        last = np.flatnonzero(coefficients > CHEBYSHEV_CUTOFF).max()
+        self._coefficients = coefficients[: max(last + 1, 2)].astype(self.dtype)
+        identity = sparse.identity(self.operator.shape[0], dtype=self.dtype)
+        scale = 2 / self.bound if self.bound > 0 else 0.0
+        self._shifted = (self.operator * self.dtype.type(scale) + identity).tocsr()
 
     def apply(self, values: np.ndarray) -> np.ndarray:
-        """:func:`scipy.sparse.linalg.expm_multiply` (to double precision)."""
-        return expm_multiply(self.operator, values, traceA=self._trace)
+        """The Chebyshev series of the exponential times `values`."""
+        coefficients, shifted = self._coefficients, self._shifted
+        previous, current = values, shifted @ values
+        result = coefficients[0] * previous + coefficients[1] * current
+        for coefficient in coefficients[2:]:
+            previous, current = current, 2 * (shifted @ current) - previous
+            result += coefficient * current
+        return result
 
 
 class ContainerExplicitDiffusion(ContainerDiffusion):
@@ -140,10 +173,8 @@ class ContainerExplicitDiffusion(ContainerDiffusion):
 
     @property
     def stiffest(self) -> float:
-        """float: Gershgorin's bound on max|lambda| of D t_d L, over D t_d"""
-        if self.diffusion == 0:
-            return 0.0
-        return float(2 * np.abs(self.operator.diagonal()).max() / self.diffusion)
+        """float: Gershgorin's bound on max|lambda| of L"""
+        return 0.0 if self.diffusion == 0 else self.bound / self.diffusion
 
     def smallest_steps(self) -> int:
         """The fewest substeps inside the stability bound."""
