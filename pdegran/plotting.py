@@ -29,11 +29,16 @@ def _extent(field: ScalarField) -> list[float]:
     return [x0, x1, y0, y1]
 
 
+OUTSIDE_COLOUR = "#b8c4d6"
+"""str: the colour of the cells outside a container in the pictures"""
+
+
 def shadowgraph(
     fields: Sequence[ScalarField],
     *,
     titles: Sequence[str] | None = None,
     filename: str | Path | None = None,
+    inside: np.ndarray | None = None,
 ) -> mpl.figure.Figure:
     """Gray-scale images of densities side by side, white = high (paper's Fig. 2).
 
@@ -42,10 +47,13 @@ def shadowgraph(
             phases of an f/2 pattern
         titles (sequence of str, optional): One title per panel
         filename (str or :class:`~pathlib.Path`, optional): Where to save the figure
+        inside (:class:`~numpy.ndarray`, optional): A container's mask: the cells
+            outside are drawn in :data:`OUTSIDE_COLOUR`
 
     Returns:
         :class:`matplotlib.figure.Figure`: the figure (closed when it was saved)
     """
+    cmap = plt.get_cmap("gray").with_extremes(bad=OUTSIDE_COLOUR)
     fig, axes = plt.subplots(
         1,
         len(fields),
@@ -55,7 +63,8 @@ def shadowgraph(
     )
     for i, (ax, field) in enumerate(zip(axes[0], fields, strict=True)):
         # py-pde stores data[x, y]; images have rows of constant y
-        ax.imshow(field.data.T, cmap="gray", origin="lower", extent=_extent(field))
+        data = field.data if inside is None else np.ma.masked_where(~inside, field.data)
+        ax.imshow(data.T, cmap=cmap, origin="lower", extent=_extent(field))
         ax.set_xticks([])
         ax.set_yticks([])
         if titles is not None:
@@ -69,6 +78,7 @@ def perspective(
     titles: Sequence[str] | None = None,
     filename: str | Path | None = None,
     max_points: int = 96,
+    inside: np.ndarray | None = None,
 ) -> mpl.figure.Figure:
     """Three-dimensional perspectives of densities (paper's Figs. 3 and 6).
 
@@ -78,6 +88,8 @@ def perspective(
         titles (sequence of str, optional): One title per panel
         filename (str or :class:`~pathlib.Path`, optional): Where to save the figure
         max_points (int): Surfaces are drawn with at most this many points per axis
+        inside (:class:`~numpy.ndarray`, optional): A container's mask: the surface
+            is drawn inside only
 
     Returns:
         :class:`matplotlib.figure.Figure`: the figure (closed when it was saved)
@@ -96,6 +108,8 @@ def perspective(
         shaded = LightSource(azdeg=315, altdeg=40).shade(
             z, cmap=plt.get_cmap("gray"), vmin=bottom, vmax=top, blend_mode="soft"
         )
+        if inside is not None:  # no surface outside the container
+            z = np.where(inside[part], z, np.nan)
         ax.plot_surface(
             xx[part],
             yy[part],

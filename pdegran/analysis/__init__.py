@@ -2,9 +2,14 @@
 
 One module per job: :mod:`~pdegran.analysis.spectra`,
 :mod:`~pdegran.analysis.classification`, :mod:`~pdegran.analysis.oscillons`,
-:mod:`~pdegran.analysis.fronts` (kinks) and :mod:`~pdegran.analysis.period`; their
+:mod:`~pdegran.analysis.fronts` (kinks), :mod:`~pdegran.analysis.period` and
+:mod:`~pdegran.analysis.region` (the window analysed in a container); their
 public names are re-exported here. The analysis
 knows fields and arrays only, not the models, the solver or the kernels.
+
+In a container the functions take its mask as an array (``inside=``) and analyse
+the largest rectangle inside it (:mod:`~pdegran.analysis.region`); on a grid with
+walls the whole grid is that window.
 
 The functions work on any scalar field on a two-dimensional periodic
 :class:`~pde.grids.CartesianGrid` and on plain two-dimensional arrays, which are

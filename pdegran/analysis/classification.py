@@ -199,7 +199,7 @@ def _spots(
     return (sign, *results[sign])
 
 
-def classify(field) -> PatternClass:
+def classify(field, *, inside=None) -> PatternClass:
     """Classify the pattern of a field.
 
     The decision proceeds in steps. A field whose standard deviation is below
@@ -217,11 +217,14 @@ def classify(field) -> PatternClass:
     Args:
         field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
             Scalar field on a 2-D periodic Cartesian grid, or a 2-D array (spacing 1)
+        inside (:class:`~numpy.ndarray`, optional): The container's mask (True =
+            inside); the field is analysed in its inscribed window
+            (:mod:`~pdegran.analysis.region`)
 
     Returns:
         :class:`PatternClass`: the kind of pattern and the numbers behind the verdict
     """
-    data, spacing, _ = _field_data(field)
+    data, spacing, _ = _field_data(field, inside)
     amplitude = float(np.ptp(data)) / 2
     if _is_flat(data):
         return PatternClass("flat", np.inf, amplitude, 0.0, 0.0, 0.0, 0.0, 0)

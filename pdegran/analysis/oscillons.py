@@ -140,7 +140,11 @@ def _regions(
 
 
 def find_oscillons(
-    field, *, level: float = OSCILLON_LEVEL, floor: float | None = None
+    field,
+    *,
+    level: float = OSCILLON_LEVEL,
+    floor: float | None = None,
+    inside: np.ndarray | None = None,
 ) -> Oscillons:
     """Find localized excitations on a flat background.
 
@@ -159,6 +163,9 @@ def find_oscillons(
             Smallest absolute deviation that counts. The default is the flatness
             threshold :data:`FLAT_AMPLITUDE` times ``max(|median|, 1)``, so a field
             that :func:`classify` calls flat has no excitations.
+        inside (:class:`~numpy.ndarray`, optional): The container's mask (True =
+            inside); the field is analysed in its inscribed window
+            (:mod:`~pdegran.analysis.region`)
 
     Returns:
         :class:`Oscillons`: positions (grid coordinates), phases and sizes
@@ -166,7 +173,7 @@ def find_oscillons(
     if not 0 < level < 1:
         msg = f"level must lie in (0, 1), got {level}"
         raise ValueError(msg)
-    data, spacing, origin = _field_data(field)
+    data, spacing, origin = _field_data(field, inside)
     background = float(np.median(data))
     if floor is None:
         floor = FLAT_AMPLITUDE * max(abs(background), 1.0)
@@ -242,7 +249,7 @@ def _is_chain(points: np.ndarray, phases: np.ndarray) -> bool:
     return bool(np.all(phases[order][1:] != phases[order][:-1]))
 
 
-def census(first, second) -> Oscillons:
+def census(first, second, *, inside: np.ndarray | None = None) -> Oscillons:
     """The oscillons of a period-2 cycle, from two consecutive states.
 
     Each oscillon peaks in one of the two states: the excitations above the
@@ -259,6 +266,9 @@ def census(first, second) -> Oscillons:
             state (a 2-D array has unit spacing, as for ``find_oscillons``)
         second (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`): The
             state one step later
+        inside (:class:`~numpy.ndarray`, optional): The container's mask (True =
+            inside); the field is analysed in its inscribed window
+            (:mod:`~pdegran.analysis.region`)
 
     Returns:
         :class:`~pdegran.analysis.Oscillons`: positions, phases and radii of both
@@ -266,8 +276,8 @@ def census(first, second) -> Oscillons:
     """
     positions, phases, radii = [], [], []
     for sign, state in ((1, first), (-1, second)):
-        found = find_oscillons(state)
-        peaks = (found.phases > 0) & _raised_at(state, found.positions)
+        found = find_oscillons(state, inside=inside)
+        peaks = (found.phases > 0) & _raised_at(state, found.positions, inside)
         positions.append(found.positions[peaks])
         phases.append(np.full(peaks.sum(), sign))
         radii.append(found.radii[peaks])
@@ -279,9 +289,9 @@ def census(first, second) -> Oscillons:
     )
 
 
-def _raised_at(state, positions: np.ndarray) -> np.ndarray:
+def _raised_at(state, positions: np.ndarray, inside=None) -> np.ndarray:
     """Whether the density at each position (its nearest cell) exceeds the median."""
-    data, spacing, origin = _field_data(state)
+    data, spacing, origin = _field_data(state, inside)
     cells = np.round((positions - origin) / spacing).astype(int) % data.shape
     return data[cells[:, 0], cells[:, 1]] > np.median(data)
 

@@ -16,6 +16,7 @@ import numpy as np
 from scipy import fft, ndimage
 
 from ..core.fourier import wavevectors
+from .region import window_data
 
 FLAT_AMPLITUDE = 1e-2
 """float: A field is flat when its standard deviation is below this fraction of
@@ -104,13 +105,15 @@ def pattern_field(state):
     return state[0] if isinstance(state, FieldCollection) else state
 
 
-def _field_data(field) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _field_data(field, inside=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Return data, grid spacing and coordinate of the first cell of a 2-D field.
 
     Args:
         field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
-            A scalar field on a two-dimensional periodic Cartesian grid or a 2-D array
-            (of a :class:`~pde.FieldCollection` its :func:`pattern_field`)
+            A scalar field on a two-dimensional Cartesian grid or a 2-D array (of a
+            :class:`~pde.FieldCollection` its :func:`pattern_field`)
+        inside (:class:`~numpy.ndarray`, optional): A container's mask: the data of
+            its inscribed window are returned
 
     Returns:
         tuple: the data (float array), the spacing (2,) and the origin (2,)
@@ -127,12 +130,12 @@ def _field_data(field) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             name = grid.__class__.__name__
             msg = f"Field must be defined on a CartesianGrid, not {name}"
             raise ValueError(msg)
-        if not all(grid.periodic):
-            msg = "Field must be defined on a grid that is periodic along all axes"
-            raise ValueError(msg)
+        # on a grid with walls the whole grid is the window (see analysis.region)
         data = np.asarray(field.data, dtype=float)
         spacing = np.asarray(grid.discretization, dtype=float)
         origin = np.array([b[0] for b in grid.axes_bounds], dtype=float) + spacing / 2
+    if inside is not None and data.ndim == 2:
+        data, origin = window_data(data, inside, origin, spacing)
     if data.ndim != 2:
         msg = f"Field must be two-dimensional scalar data, got shape {data.shape}"
         raise ValueError(msg)
@@ -198,7 +201,7 @@ def _peak_shell(spec: _Spectrum) -> tuple[np.ndarray, np.ndarray, float]:
     return k, radial, float(np.sum(w * spec.kmag[shell]) / np.sum(w))
 
 
-def structure_factor(field, *, n_angles: int = 36) -> StructureFactor:
+def structure_factor(field, *, n_angles: int = 36, inside=None) -> StructureFactor:
     """Radially and angularly resolved power spectrum of a field.
 
     Args:
@@ -206,6 +209,9 @@ def structure_factor(field, *, n_angles: int = 36) -> StructureFactor:
             Scalar field on a 2-D periodic Cartesian grid, or a 2-D array (spacing 1)
         n_angles (int):
             Number of angle bins covering [0, pi)
+        inside (:class:`~numpy.ndarray`, optional): The container's mask (True =
+            inside); the field is analysed in its inscribed window
+            (:mod:`~pdegran.analysis.region`)
 
     Returns:
         :class:`StructureFactor`: the spectrum of the field with its mean removed
@@ -213,7 +219,7 @@ def structure_factor(field, *, n_angles: int = 36) -> StructureFactor:
     if n_angles < 1:
         msg = f"n_angles must be positive, got {n_angles}"
         raise ValueError(msg)
-    data, spacing, _ = _field_data(field)
+    data, spacing, _ = _field_data(field, inside)
     spec = _spectrum(data, spacing)
     k, radial, k_peak = _peak_shell(spec)
     angles = (np.arange(n_angles) + 0.5) * np.pi / n_angles
@@ -228,7 +234,7 @@ def structure_factor(field, *, n_angles: int = 36) -> StructureFactor:
     )
 
 
-def dominant_wavelength(field) -> float:
+def dominant_wavelength(field, *, inside=None) -> float:
     """Dominant wavelength of a pattern.
 
     The wave number is the power-weighted mean over the modes of the strongest shell of
@@ -239,11 +245,14 @@ def dominant_wavelength(field) -> float:
     Args:
         field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
             Scalar field on a 2-D periodic Cartesian grid, or a 2-D array (spacing 1)
+        inside (:class:`~numpy.ndarray`, optional): The container's mask (True =
+            inside); the field is analysed in its inscribed window
+            (:mod:`~pdegran.analysis.region`)
 
     Returns:
         float: 2 pi / k_peak in units of the grid coordinates; inf for a flat field
     """
-    data, spacing, _ = _field_data(field)
+    data, spacing, _ = _field_data(field, inside)
     k_peak = _peak_shell(_spectrum(data, spacing))[2]
     return 2 * np.pi / k_peak if k_peak > 0 else np.inf
 
@@ -253,7 +262,7 @@ def _is_flat(data: np.ndarray) -> bool:
     return bool(data.std() < FLAT_AMPLITUDE * max(abs(data.mean()), 1.0))
 
 
-def is_flat(field) -> bool:
+def is_flat(field, *, inside=None) -> bool:
     """Whether a field is flat, as :func:`classify` decides it first.
 
     Its standard deviation is below :data:`FLAT_AMPLITUDE` times ``max(|mean|, 1)``.
@@ -261,11 +270,14 @@ def is_flat(field) -> bool:
     Args:
         field (:class:`~pde.fields.ScalarField` or :class:`~numpy.ndarray`):
             Scalar field on a 2-D periodic Cartesian grid, or a 2-D array (spacing 1)
+        inside (:class:`~numpy.ndarray`, optional): The container's mask (True =
+            inside); the field is analysed in its inscribed window
+            (:mod:`~pdegran.analysis.region`)
 
     Returns:
         bool: True for a flat field
     """
-    return _is_flat(_field_data(field)[0])
+    return _is_flat(_field_data(field, inside)[0])
 
 
 def _gauss(spec: _Spectrum, sigma: float) -> np.ndarray:

@@ -231,6 +231,28 @@ def check_mask(container: Any, shape: tuple[int, ...]) -> np.ndarray | None:
     return mask
 
 
+def container_of_run(info: dict | None, grid) -> np.ndarray | None:
+    """The container's mask of a run, from the model's parameters in its info.
+
+    Trackers see the model only through py-pde's info (``info["solver"]["model"]``,
+    which :class:`~pdegran.MapSolver` fills with the model's parameters); a model
+    with a container names it there ("circle", or the mask's rows as strings of 0 and
+    1).
+
+    Args:
+        info (dict): The info py-pde hands to trackers
+        grid (:class:`~pde.grids.CartesianGrid`): The grid of the run's state
+
+    Returns:
+        :class:`~numpy.ndarray`: the mask, or None without a container
+    """
+    model = ((info or {}).get("solver") or {}).get("model") or {}
+    value = model.get("container")
+    if value is None or isinstance(value, str):
+        return check_container(value, grid)
+    return check_container(np.array([[c == "1" for c in row] for row in value]), grid)
+
+
 def check_outside_empty(data: np.ndarray, inside: np.ndarray | None) -> None:
     """Refuse a density with grains in the cells outside the container.
 

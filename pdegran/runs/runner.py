@@ -207,8 +207,10 @@ class _SceneRun:
         )
         fields = [f for _, f in pair]
         titles = [_phase_title(eq, t, f, scene) for t, f in pair]
-        shadowgraph(fields, titles=titles, filename=out / "shadowgraph.png")
-        perspective(fields, titles=titles, filename=out / "perspective.png")
+        inside = _container(eq, fields[0]) if fields else None
+        pictures = {"titles": titles, "inside": inside}
+        shadowgraph(fields, filename=out / "shadowgraph.png", **pictures)
+        perspective(fields, filename=out / "perspective.png", **pictures)
         if self.frames is not None:
             phase = scene.steps % 2 if scene.discrete_time else 0
             movie(self.frames.storages[phase], out / MOVIE)
@@ -227,7 +229,7 @@ class _SceneRun:
                 {
                     "t": t,
                     "after": _previous_condition(eq, t, scene),
-                    **_classification(f),
+                    **_classification(f, inside),
                 }
                 for t, f in pair
             ],
@@ -275,8 +277,15 @@ def _phase_title(eq, t: float, field: pde.ScalarField, scene: SceneBase) -> str:
     return f"t = {t:g}, after {values}"
 
 
-def _classification(field: pde.ScalarField) -> dict[str, Any]:
-    """The verdict of :func:`~pdegran.analysis.classify` as JSON-native values."""
-    result = classify(field)
+def _container(eq, field: pde.ScalarField):
+    """The model's container on the field's grid (None for models without one)."""
+    inside = getattr(eq, "inside", None)
+    return None if inside is None else inside(field.grid)
+
+
+def _classification(field: pde.ScalarField, inside=None) -> dict[str, Any]:
+    """The verdict of :func:`~pdegran.analysis.classify` (inside the container, if
+    any) as JSON-native values."""
+    result = classify(field, inside=inside)
     values = dataclasses.asdict(result) | {"phase": result.phase}
     return {key: json_native(value) for key, value in values.items()}

@@ -30,6 +30,7 @@ import pde
 from pde.trackers.base import FinishedSimulation, TrackerBase
 
 from ..analysis import LOCALIZED_COVERAGE, census, classify, period, structure_centre
+from ..core.validation import container_of_run
 from .base import TrackedSeries
 from .interrupts import BurstInterrupts
 
@@ -126,10 +127,11 @@ class LocalizedStructureTracker(TrackedSeries, TrackerBase):
         self.states: list[pde.ScalarField] = []
 
     def initialize(self, field: FieldBase, info: dict | None = None) -> float:
-        """Start a new series."""
+        """Start a new series; in a container, look inside it."""
         self._clear_series()
         self._burst: list[pde.ScalarField] = []
         self.states = []
+        self.inside = container_of_run(info, field.grid)
         return super().initialize(field, info)
 
     def handle(self, field: FieldBase, t: float) -> None:
@@ -140,9 +142,10 @@ class LocalizedStructureTracker(TrackedSeries, TrackerBase):
         if len(self._burst) < BURST:
             return
         burst, self._burst = self._burst, []
-        found = census(burst[0], burst[1])
+        inside = getattr(self, "inside", None)
+        found = census(burst[0], burst[1], inside=inside)
         self._box = found.box
-        coverage = classify(burst[0]).coverage if found.count else 0.0
+        coverage = classify(burst[0], inside=inside).coverage if found.count else 0.0
         found_period = period(burst, rtol=PERIOD_RTOL)
         centre = structure_centre(found) if found.count else np.full(2, np.nan)
         self.states = burst[:2]

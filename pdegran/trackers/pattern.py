@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any
 from pde.trackers.base import FinishedSimulation, TrackerBase
 
 from ..analysis import PatternClass, classify
+from ..core.validation import container_of_run
 from .base import TrackedSeries
 
 if TYPE_CHECKING:
@@ -51,9 +52,10 @@ class PatternTracker(TrackedSeries, TrackerBase):
         self.results: list[PatternClass] = []
 
     def initialize(self, field: FieldBase, info: dict | None = None) -> float:
-        """Start a new series."""
+        """Start a new series; in a container, classify inside it."""
         self._clear_series()
         self.results = []
+        self.inside = container_of_run(info, field.grid)
         return super().initialize(field, info)
 
     @property
@@ -73,7 +75,7 @@ class PatternTracker(TrackedSeries, TrackerBase):
 
     def handle(self, field: FieldBase, t: float) -> None:
         """Classify the state and stop once the kind is stable, if asked to."""
-        result = classify(field)
+        result = classify(field, inside=getattr(self, "inside", None))
         self.results.append(result)
         self._record(t, **dataclasses.asdict(result))
         if self.stop_after and len(self.results) >= self.stop_after:

@@ -9,6 +9,7 @@ from pde import FieldCollection
 from pde.trackers.base import FinishedSimulation, TrackerBase
 
 from ..analysis import is_flat, pattern_field, period
+from ..core.validation import container_of_run
 from ..models.base import counts_collisions
 from .base import TrackedSeries
 from .interrupts import BurstInterrupts
@@ -84,6 +85,7 @@ class PeriodicStateTracker(TrackedSeries, TrackerBase):
         self._burst: list = []
         self._collisions = counts_collisions(info)
         self.period = None
+        self.inside = container_of_run(info, field.grid)  # flat inside a container
         return super().initialize(field, info)
 
     def checkpoint_state(self) -> dict[str, Any]:
@@ -104,7 +106,8 @@ class PeriodicStateTracker(TrackedSeries, TrackerBase):
         self._burst.append(field.data.copy())
         if len(self._burst) < BURST:
             return
-        if self.skip_flat and is_flat(pattern_field(field)):
+        inside = getattr(self, "inside", None)
+        if self.skip_flat and is_flat(pattern_field(field), inside=inside):
             self.period = None
         elif self._collisions:
             self.period = period(self._burst, rtol=self.rtol)

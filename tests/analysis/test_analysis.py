@@ -67,11 +67,9 @@ def _band_noise(shape, wavelength, rng, bandwidth=0.1):
 
 # --- input validation ---------------------------------------------------------------
 def test_invalid_input():
-    """Non-2-D data, non-periodic or non-Cartesian grids and NaNs are rejected."""
+    """Non-2-D data, non-Cartesian grids and NaNs are rejected."""
     with pytest.raises(ValueError, match="two-dimensional"):
         classify(np.zeros((8, 8, 8)))
-    with pytest.raises(ValueError, match="periodic"):
-        classify(pde.ScalarField(pde.CartesianGrid([[0, 8], [0, 8]], 8)))
     with pytest.raises(ValueError, match="two-dimensional"):
         classify(pde.ScalarField(pde.UnitGrid([8, 8, 8], periodic=True)))
     polar = pde.ScalarField(pde.PolarSymGrid(4, 8))
