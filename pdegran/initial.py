@@ -90,10 +90,10 @@ def initial_state(
 
 def periodic_distance(grid, center=None) -> np.ndarray:
     """Minimum-image distance of every cell centre from `center`, or from each of
-    several centres.
+    several centres (images only along periodic axes; across a wall, none).
 
     Args:
-        grid (:class:`~pde.grids.CartesianGrid`): Periodic grid
+        grid (:class:`~pde.grids.CartesianGrid`): 2-D grid, periodic or with walls
         center (array-like, optional): One point (2,), or several (..., 2); the
             grid's centre by default
 
@@ -108,7 +108,8 @@ def periodic_distance(grid, center=None) -> np.ndarray:
     center = np.asarray(center, dtype=float)
     coords = grid.cell_coords.reshape(grid.shape + (1,) * (center.ndim - 1) + (2,))
     delta = coords - center
-    delta -= lengths * np.round(delta / lengths)
+    wraps = np.asarray(grid.periodic, dtype=float)
+    delta -= wraps * lengths * np.round(delta / lengths)
     return np.sqrt((delta**2).sum(axis=-1))
 
 
@@ -123,7 +124,7 @@ def gaussian_bump(
     """A flat layer with one Gaussian bump, to probe hysteresis and oscillons.
 
     Args:
-        grid (:class:`~pde.grids.CartesianGrid`): Periodic 2-D grid
+        grid (:class:`~pde.grids.CartesianGrid`): 2-D grid, periodic or with walls
         amplitude (float): Height of the bump above the mean (may be negative)
         width (float): Standard deviation of the Gaussian, in length units
         mean (float): Density far from the bump
@@ -132,7 +133,7 @@ def gaussian_bump(
     Returns:
         :class:`~pde.fields.ScalarField`: the density
     """
-    check_grid(grid)
+    check_grid(grid, walls=True)
     width = check_finite_number(width, "width", minimum=0, strict=True)
     mean = check_finite_number(mean, "mean", minimum=0)
     amplitude = check_finite_number(amplitude, "amplitude", minimum=-mean)

@@ -136,22 +136,34 @@ def _stripe_coherence(spec: _Spectrum, shape, wavelength: float) -> float:
     return float(np.sum(np.hypot(jxx - jyy, 2 * jxy)) / energy)
 
 
-def _bond_order(points: np.ndarray, box: np.ndarray) -> tuple[float, float]:
-    """Mean local bond-orientational orders psi4 and psi6 of a periodic point set.
+def _bond_order(
+    points: np.ndarray, box: np.ndarray, *, periodic: bool = True
+) -> tuple[float, float]:
+    """Mean local bond-orientational orders psi4 and psi6 of a point set.
 
     For each point the order is ``|<exp(i n theta)>|`` over its n nearest neighbours,
     which is high inside every grain of a polycrystal whatever the grain orientation.
+    In a window (`periodic` False) distances do not wrap, and only the points whose
+    n nearest neighbours are nearer than the window's edge count (those nearer the
+    edge have neighbours beyond it, which the window does not show).
     """
     if len(points) < 7:
         return 0.0, 0.0
-    tree = cKDTree(np.mod(points, box), boxsize=box)
-    _, idx = tree.query(np.mod(points, box), k=7)
+    if periodic:
+        tree = cKDTree(np.mod(points, box), boxsize=box)
+        distance, idx = tree.query(np.mod(points, box), k=7)
+    else:
+        distance, idx = cKDTree(points).query(points, k=7)
+        edge = np.minimum(points, box - points).min(axis=1)
     result = []
     for n in (4, 6):
         d = points[idx[:, 1 : n + 1]] - points[:, None, :]
-        d -= box * np.round(d / box)
-        phase = np.exp(1j * n * np.arctan2(d[..., 1], d[..., 0]))
-        result.append(float(np.mean(np.abs(phase.mean(axis=1)))))
+        if periodic:
+            d -= box * np.round(d / box)
+        order = np.abs(np.exp(1j * n * np.arctan2(d[..., 1], d[..., 0])).mean(axis=1))
+        if not periodic:
+            order = order[distance[:, n] < edge]
+        result.append(float(np.mean(order)) if order.size else 0.0)
     return result[0], result[1]
 
 
@@ -171,7 +183,12 @@ def _coverage(data: np.ndarray, spec: _Spectrum, wavelength: float) -> float:
 
 
 def _spots(
-    data: np.ndarray, spec: _Spectrum, spacing: np.ndarray, wavelength: float
+    data: np.ndarray,
+    spec: _Spectrum,
+    spacing: np.ndarray,
+    wavelength: float,
+    *,
+    periodic: bool = True,
 ) -> tuple[int, float, float, int]:
     """Lattice order of the spots and the sign that forms the better lattice.
 
@@ -189,7 +206,7 @@ def _spots(
     results = {}
     for sign in (1, -1):
         points = _extrema(sign * smoothed, size, level) * spacing
-        results[sign] = (*_bond_order(points, box), len(points))
+        results[sign] = (*_bond_order(points, box, periodic=periodic), len(points))
     order = {s: max(r[0], r[1]) for s, r in results.items()}
     # spots are the sharp, isolated extrema, towards which the field is skewed; when
     # those do not form a lattice, the other sign is taken if it does better
@@ -225,6 +242,9 @@ def classify(field, *, inside=None) -> PatternClass:
         :class:`PatternClass`: the kind of pattern and the numbers behind the verdict
     """
     data, spacing, _ = _field_data(field, inside)
+    periodic = inside is None and all(
+        getattr(getattr(field, "grid", None), "periodic", [True])
+    )
     amplitude = float(np.ptp(data)) / 2
     if _is_flat(data):
         return PatternClass("flat", np.inf, amplitude, 0.0, 0.0, 0.0, 0.0, 0)
@@ -236,7 +256,9 @@ def classify(field, *, inside=None) -> PatternClass:
     wavelength = 2 * np.pi / k_peak
     coverage = _coverage(data, spec, wavelength)
     coherence = _stripe_coherence(spec, data.shape, wavelength)
-    sign, psi4, psi6, n_spots = _spots(data, spec, spacing, wavelength)
+    sign, psi4, psi6, n_spots = _spots(
+        data, spec, spacing, wavelength, periodic=periodic
+    )
 
     kind: PatternKind
     if coverage < LOCALIZED_COVERAGE:

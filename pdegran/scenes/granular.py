@@ -5,14 +5,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
-from pde import ScalarField
+from pde import CartesianGrid, ScalarField
 
 from .. import paper
-from ..core.validation import check_dtype
+from ..core.validation import check_container_spec, check_dtype, one_of
 from ..models.granular import Condition, GranularPDE, check_disc_kind, method_class
 from .base import SceneBase
 from .initial import Excitations, FinalStateOf, KinkOf, PatchOf, PlaneWave
 from .registry import register_scene
+
+WALLS = {"periodic": (True, True), "box": (False, False), "channel": (True, False)}
+"""dict: the walls of a scene's grid, as the periodicity of its two axes"""
 
 
 @dataclass(frozen=True)
@@ -42,14 +45,20 @@ class GranularScene(SceneBase):
     """float: quadratic coefficient of G"""
     disc: str = "lattice"
     """str: discretization of the interaction disc ("lattice" or "area")"""
-    diffusion_method: str = "spectral"
-    """str: how the second stage is solved (see :class:`~pdegran.GranularPDE`)"""
+    diffusion_method: str | None = None
+    """str: how the second stage is solved (see :class:`~pdegran.GranularPDE`; None:
+    the model's default, "spectral", or "container-exact" in a container)"""
     diffusion_steps: int | None = None
     """int: substeps per map step of py-pde's solvers in the second stage"""
     dtype: str = "float64"
     """str: precision of the density ("float64" or "float32")"""
     structure: OscillonStructure | None = None
     """:class:`OscillonStructure`: the localized oscillons the run ends with, if any"""
+    walls: str = "periodic"
+    """str: the grid's walls (see :data:`WALLS`): "periodic" (none), "box" (both
+    axes), "channel" (walls at the ends of the second axis, y)"""
+    container: str | None = None
+    """str: the container, "circle" (the circular cell inscribed in the grid) or None"""
 
     settable: ClassVar[frozenset[str]] = SceneBase.settable | {
         "radius",
@@ -59,6 +68,8 @@ class GranularScene(SceneBase):
         "diffusion_method",
         "diffusion_steps",
         "dtype",
+        "walls",
+        "container",
     }
     integer_fields: ClassVar[frozenset[str]] = SceneBase.integer_fields | {
         "diffusion_steps"
@@ -67,6 +78,10 @@ class GranularScene(SceneBase):
         "disc": check_disc_kind,
         "diffusion_method": lambda name: method_class(name).name,
         "dtype": lambda name: str(check_dtype(name)),
+        "walls": lambda name: one_of(*WALLS)(name, "walls"),
+        "container": lambda name: (
+            None if name == "none" else check_container_spec(name)
+        ),
     }
     """dict: the check of each settable field that names a choice"""
     field_bounds: ClassVar[dict[str, dict[str, Any]]] = SceneBase.field_bounds | {
@@ -87,10 +102,23 @@ class GranularScene(SceneBase):
             disc=self.disc,
             diffusion_method=self.diffusion_method,
             diffusion_steps=self.diffusion_steps,
+            container=self.container,
         )
 
+    def make_grid(self) -> CartesianGrid:
+        """The square grid of the scene, periodic or with walls."""
+        length = self.size * self.spacing
+        bounds = [[0, length], [0, length]]
+        return CartesianGrid(bounds, self.size, periodic=list(WALLS[self.walls]))
+
     def prepare(self, state: ScalarField) -> ScalarField:
-        """`state` in the scene's precision."""
+        """`state` in the scene's precision, with no grains outside the container."""
+        if state.grid.periodic != list(WALLS[self.walls]):  # made on another grid
+            state = ScalarField(self.make_grid(), state.data, label=state.label)
+        inside = self.make_equation().inside(state.grid)
+        if inside is not None and state.data[~inside].any():
+            state = state.copy()
+            state.data[~inside] = 0
         if state.dtype == self.dtype:
             return state
         # not state.copy(dtype=...): that also casts py-pde's unset ghost cells
@@ -101,6 +129,8 @@ class GranularScene(SceneBase):
         check = self.choice_checks.get(key)
         if check is None:
             return super()._check_field(key, value)
+        if value is None and key in {"container", "diffusion_method"}:
+            return None
         if not isinstance(value, str):
             msg = f"{key} must be a name, not {value!r}"
             raise ValueError(msg)
@@ -376,5 +406,123 @@ register_scene(
         initial=KinkOf(STRAIGHT_STRIPES, axis=0),
         expected="stripes",
         trackers=("kink",),
+    )
+)
+
+
+# Walls and containers (issue 19): the paper's R and D t_d; what each shows and for
+# how many of seeds 0 to 4 was measured with studies/walls/scenes.py
+register_scene(
+    GranularScene(
+        name="box-squares",
+        shows="f/2 squares meeting the walls of a box",
+        description=(
+            "f/2 squares (alpha 3, eps -3) in a 64^2 box with walls on both axes: "
+            "SQUARES_MEASURED"
+        ),
+        conditions=(Condition(alpha=3, epsilon=-3),),
+        steps=100,
+        size=64,
+        walls="box",
+        expected="squares",
+    )
+)
+register_scene(
+    GranularScene(
+        name="box-stripes",
+        shows="f/2 stripes meeting the walls of a box",
+        description=(
+            "f/2 stripes (alpha 11, eps +3) in a 96^2 box with walls on both axes: "
+            "BOX_STRIPES_MEASURED"
+        ),
+        conditions=(Condition(alpha=11, epsilon=3),),
+        steps=200,
+        size=96,
+        walls="box",
+        expected="stripes",
+    )
+)
+register_scene(
+    GranularScene(
+        name="channel-stripes",
+        shows="f/2 stripes in a channel (walls at the ends of y)",
+        description=(
+            "f/2 stripes (alpha 11, eps +3) in a 96^2 channel, periodic along x with "
+            "walls at the ends of y: CHANNEL_STRIPES_MEASURED"
+        ),
+        conditions=(Condition(alpha=11, epsilon=3),),
+        steps=200,
+        size=96,
+        walls="channel",
+        expected="stripes",
+    )
+)
+register_scene(
+    GranularScene(
+        name="circle-squares",
+        shows="f/2 squares in a circular cell",
+        description=(
+            "f/2 squares (alpha 3, eps -3) in a circular cell 176 across (about 12 "
+            "wavelengths) in a box, as the experiments: CIRCLE_SQUARES_MEASURED"
+        ),
+        conditions=(Condition(alpha=3, epsilon=-3),),
+        steps=100,
+        size=176,
+        walls="box",
+        container="circle",
+        expected="squares",
+    )
+)
+register_scene(
+    GranularScene(
+        name="circle-stripes",
+        shows="f/2 stripes in a circular cell",
+        description=(
+            "f/2 stripes (alpha 11, eps +3) in a circular cell 160 across (about 12 "
+            "wavelengths): CIRCLE_STRIPES_MEASURED"
+        ),
+        conditions=(Condition(alpha=11, epsilon=3),),
+        steps=200,
+        size=160,
+        walls="box",
+        container="circle",
+        expected="stripes",
+    )
+)
+register_scene(
+    GranularScene(
+        name="circle-hexagons",
+        shows="hexagons from alternating conditions in a circular cell",
+        description=(
+            "hexagons from alternating high (5, -3) and low (5, +3) mobility in a "
+            "circular cell 160 across (about 12 wavelengths): "
+            "CIRCLE_HEXAGONS_MEASURED"
+        ),
+        conditions=(HIGH_MOBILITY, LOW_MOBILITY),
+        steps=200,
+        size=160,
+        walls="box",
+        container="circle",
+        expected="hexagons",
+    )
+)
+register_scene(
+    GranularScene(
+        name="circle-oscillon",
+        shows="a single period-2 oscillon in a circular cell",
+        description=(
+            "a single period-2 oscillon (alpha 1.105, eps -1, from a Gaussian bump "
+            "10, sigma 3.5 in the middle) in a circular cell of 64 across: "
+            "CIRCLE_OSCILLON_MEASURED"
+        ),
+        conditions=(Condition(alpha=1.105, epsilon=-1),),
+        steps=1000,
+        size=64,
+        walls="box",
+        container="circle",
+        expected="localized",
+        trackers=("pattern",),
+        initial=Excitations.single(10.0, 3.5),
+        structure=OscillonStructure(1, "single"),
     )
 )

@@ -59,3 +59,19 @@ def test_oscillon_positions_are_in_grid_coordinates_inside(rng):
     np.testing.assert_allclose(found.positions[0], [30, 36], atol=0.1)
     with pytest.raises(ValueError, match="shape"):
         find_oscillons(data, inside=mask[:-1])
+
+
+@pytest.mark.parametrize(("n", "kind"), [(2, "squares"), (3, "hexagons")])
+def test_lattices_in_a_box_that_does_not_fit_them(rng, n, kind):
+    """On a grid with walls a lattice need not fit the box: bonds do not wrap, and
+    the spots near the edge do not count."""
+    grid = pde.CartesianGrid([[0, 100]] * 2, 100, periodic=False)
+    x = grid.cell_coords
+    angles = rng.uniform(0, np.pi) + np.arange(n) * (
+        np.pi / 2 if n == 2 else 2 * np.pi / 3
+    )
+    k = 2 * np.pi / 13.7 * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    data = sum(np.cos(x @ q) for q in k) + 0.02 * rng.standard_normal(grid.shape)
+    result = classify(pde.ScalarField(grid, data))
+    assert result.kind == kind
+    assert result.wavelength == pytest.approx(13.7, rel=0.05)
