@@ -112,6 +112,20 @@ def check_grid(grid, *, walls: bool = False) -> float:
     return float(dx)
 
 
+WALLS = {"periodic": (True, True), "box": (False, False), "channel": (True, False)}
+"""dict: the named walls of a square grid, as the periodicity of its two axes: none,
+both axes (a box), the ends of the second axis (a channel along the first)"""
+
+
+def check_walls(name: Any) -> str:
+    """Return `name` if it names walls (:data:`WALLS`), else raise."""
+    if not isinstance(name, str) or name not in WALLS:
+        names = ", ".join(map(repr, WALLS))
+        msg = f"walls must be one of {names}, not {name!r}"
+        raise ValueError(msg)
+    return name
+
+
 CONTAINER_SHAPES = ("circle",)
 """tuple: the containers that can be named instead of given as a mask"""
 

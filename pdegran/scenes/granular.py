@@ -8,14 +8,11 @@ from typing import Any, ClassVar
 from pde import CartesianGrid, ScalarField
 
 from .. import paper
-from ..core.validation import check_container_spec, check_dtype, one_of
+from ..core.validation import WALLS, check_container_spec, check_dtype, check_walls
 from ..models.granular import Condition, GranularPDE, check_disc_kind, method_class
 from .base import SceneBase
 from .initial import Excitations, FinalStateOf, KinkOf, PatchOf, PlaneWave
 from .registry import register_scene
-
-WALLS = {"periodic": (True, True), "box": (False, False), "channel": (True, False)}
-"""dict: the walls of a scene's grid, as the periodicity of its two axes"""
 
 
 @dataclass(frozen=True)
@@ -55,7 +52,8 @@ class GranularScene(SceneBase):
     structure: OscillonStructure | None = None
     """:class:`OscillonStructure`: the localized oscillons the run ends with, if any"""
     walls: str = "periodic"
-    """str: the grid's walls (see :data:`WALLS`): "periodic" (none), "box" (both
+    """str: the grid's walls (:data:`~pdegran.core.validation.WALLS`): "periodic"
+    (none), "box" (both
     axes), "channel" (walls at the ends of the second axis, y)"""
     container: str | None = None
     """str: the container, "circle" (the circular cell inscribed in the grid) or None"""
@@ -78,7 +76,7 @@ class GranularScene(SceneBase):
         "disc": check_disc_kind,
         "diffusion_method": lambda name: method_class(name).name,
         "dtype": lambda name: str(check_dtype(name)),
-        "walls": lambda name: one_of(*WALLS)(name, "walls"),
+        "walls": check_walls,
         "container": lambda name: (
             None if name == "none" else check_container_spec(name)
         ),
@@ -418,7 +416,10 @@ register_scene(
         shows="f/2 squares meeting the walls of a box",
         description=(
             "f/2 squares (alpha 3, eps -3) in a 64^2 box with walls on both axes: "
-            "SQUARES_MEASURED"
+            "squares fill it up to the walls; 5 of 5 "
+            "seeds end as squares by step 100 (2 of them disordered one step earlier,"
+            " while grain boundaries still move), classified on the whole box as a "
+            "window"
         ),
         conditions=(Condition(alpha=3, epsilon=-3),),
         steps=100,
@@ -433,7 +434,12 @@ register_scene(
         shows="f/2 stripes meeting the walls of a box",
         description=(
             "f/2 stripes (alpha 11, eps +3) in a 96^2 box with walls on both axes: "
-            "BOX_STRIPES_MEASURED"
+            "stripes meet each wall either at right angles or run along it, hardly "
+            "ever obliquely: of the 20 walls of seeds 0 to 4, 9 perpendicular and 11 "
+            "parallel (the share of the gradient along the wall within one wavelength"
+            " of it above 2/3 or below 1/3), typically straight across the box, "
+            "perpendicular to two opposite walls and parallel to the other two; "
+            "stripes for 5 of 5 seeds"
         ),
         conditions=(Condition(alpha=11, epsilon=3),),
         steps=200,
@@ -448,7 +454,9 @@ register_scene(
         shows="f/2 stripes in a channel (walls at the ends of y)",
         description=(
             "f/2 stripes (alpha 11, eps +3) in a 96^2 channel, periodic along x with "
-            "walls at the ends of y: CHANNEL_STRIPES_MEASURED"
+            "walls at the ends of y: of the 10 walls of seeds 0 to 4, 4 meet stripes "
+            "at right angles, 4 have stripes along them and 2 neither; stripes for 5 "
+            "of 5 seeds"
         ),
         conditions=(Condition(alpha=11, epsilon=3),),
         steps=200,
@@ -463,7 +471,9 @@ register_scene(
         shows="f/2 squares in a circular cell",
         description=(
             "f/2 squares (alpha 3, eps -3) in a circular cell 176 across (about 12 "
-            "wavelengths) in a box, as the experiments: CIRCLE_SQUARES_MEASURED"
+            "wavelengths) in a box, as in the experiments: polycrystalline squares "
+            "inside for 5 of 5 seeds by step 100, classified in the square inscribed "
+            "in the cell"
         ),
         conditions=(Condition(alpha=3, epsilon=-3),),
         steps=100,
@@ -479,7 +489,8 @@ register_scene(
         shows="f/2 stripes in a circular cell",
         description=(
             "f/2 stripes (alpha 11, eps +3) in a circular cell 160 across (about 12 "
-            "wavelengths): CIRCLE_STRIPES_MEASURED"
+            "wavelengths): labyrinthine stripes for 5 of 5 seeds by step 200, "
+            "classified in the inscribed square"
         ),
         conditions=(Condition(alpha=11, epsilon=3),),
         steps=200,
@@ -492,11 +503,12 @@ register_scene(
 register_scene(
     GranularScene(
         name="circle-hexagons",
-        shows="hexagons from alternating conditions in a circular cell",
+        shows="hexagons (alternating conditions) in a circle",
         description=(
             "hexagons from alternating high (5, -3) and low (5, +3) mobility in a "
-            "circular cell 160 across (about 12 wavelengths): "
-            "CIRCLE_HEXAGONS_MEASURED"
+            "circular cell 160 across (about 12 wavelengths): the peak and the "
+            "cellular phase alternate as on the periodic grid; hexagons in both "
+            "phases for 5 of 5 seeds by step 200, classified in the inscribed square"
         ),
         conditions=(HIGH_MOBILITY, LOW_MOBILITY),
         steps=200,
@@ -512,8 +524,9 @@ register_scene(
         shows="a single period-2 oscillon in a circular cell",
         description=(
             "a single period-2 oscillon (alpha 1.105, eps -1, from a Gaussian bump "
-            "10, sigma 3.5 in the middle) in a circular cell of 64 across: "
-            "CIRCLE_OSCILLON_MEASURED"
+            "10, sigma 3.5, in the middle) in a circular cell 64 across: it stays, "
+            "one oscillon in the middle, for 5 of 5 seeds over 1000 steps, as on the "
+            "48^2 periodic grid"
         ),
         conditions=(Condition(alpha=1.105, epsilon=-1),),
         steps=1000,

@@ -80,7 +80,7 @@ def run_point(
             final, t_range=(t_end, t_end + rest), tracker=None, ret_info=True
         )
         t_end, case2 = t_end + rest, info["solver"]["case2_fraction"]
-    verdict = classify(final)
+    verdict = classify(final, inside=eq.inside(final.grid))
     record = {
         "epsilon": float(epsilon),
         "alpha": float(alpha),

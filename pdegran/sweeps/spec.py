@@ -11,8 +11,13 @@ from typing import Any
 import numpy as np
 import pde
 
-from ..core.validation import check_finite_number, check_integer
-from ..initial import initial_state
+from ..core.validation import (
+    WALLS,
+    check_container_spec,
+    check_finite_number,
+    check_integer,
+    check_walls,
+)
 from ..models.granular import Condition, GranularPDE
 
 DECIMALS = 10
@@ -24,6 +29,14 @@ RANGE_ATOL = 1e-9
 
 CONDITION_FIELDS = frozenset(f.name for f in dataclasses.fields(Condition))
 """frozenset: the fields a condition template may fix"""
+
+
+DOMAIN_WALLS = {
+    "periodic": (True, True),
+    "box": (False, False),
+    "channel": (True, False),
+}
+"""dict: the walls a sweep's grid may have, as the periodicity of its two axes"""
 
 
 def _rounded(value: float) -> float:
@@ -96,6 +109,7 @@ def templated_model(
     radius: float,
     diffusion: float,
     c: float,
+    container: str | None = None,
 ) -> GranularPDE:
     """The map whose conditions are `templates` with unset alpha and epsilon filled in.
 
@@ -107,6 +121,7 @@ def templated_model(
         radius (float): R of conditions that set none
         diffusion (float): D t_d of conditions that set none
         c (float): c of conditions that set none
+        container (str, optional): The model's container ("circle")
 
     Returns:
         :class:`~pdegran.GranularPDE`
@@ -115,7 +130,13 @@ def templated_model(
         Condition(**({"alpha": alpha, "epsilon": epsilon} | template))
         for template in templates
     ]
-    return GranularPDE(conditions=conditions, radius=radius, diffusion=diffusion, c=c)
+    return GranularPDE(
+        conditions=conditions,
+        radius=radius,
+        diffusion=diffusion,
+        c=c,
+        container=container,
+    )
 
 
 def _float_words(value: float) -> int:
@@ -167,6 +188,11 @@ class SweepSpec:
     """bool: whether the up ramp carries a pattern on to the next alpha (the paper's
     protocol); False starts every up point from fresh noise, so that each kind is the
     one selected from the flat state"""
+    walls: str = "periodic"
+    """str: the grid's walls: "periodic", "box" (both axes) or "channel" (the ends of
+    the second axis)"""
+    container: str | None = None
+    """str: the model's container, "circle" or None (the docs' page on walls)"""
 
     def __post_init__(self) -> None:
         epsilons = tuple(
@@ -205,6 +231,8 @@ class SweepSpec:
             msg = f"carry_up must be true or false (1 or 0), not {self.carry_up!r}"
             raise ValueError(msg)
         object.__setattr__(self, "carry_up", bool(self.carry_up))
+        check_walls(self.walls)
+        object.__setattr__(self, "container", check_container_spec(self.container))
         templates = check_templates(self.conditions)
         object.__setattr__(self, "conditions", templates)
         if self.steps % len(templates):
@@ -224,12 +252,16 @@ class SweepSpec:
             radius=self.radius,
             diffusion=self.diffusion,
             c=self.c,
+            container=self.container,
         )
 
     def grid(self) -> pde.CartesianGrid:
-        """The periodic square grid of every point."""
+        """The square grid of every point, periodic or with walls."""
         length = self.size * self.spacing
-        return pde.CartesianGrid([[0, length], [0, length]], self.size, periodic=True)
+        periodic = list(WALLS[self.walls])
+        return pde.CartesianGrid(
+            [[0, length], [0, length]], self.size, periodic=periodic
+        )
 
     def point_seed(self, epsilon: float, alpha: float) -> int:
         """The seed of the fresh noise at (epsilon, alpha), derived from :attr:`seed`.
@@ -247,7 +279,10 @@ class SweepSpec:
     def noise_state(self, epsilon: float, alpha: float) -> pde.ScalarField:
         """Fresh paper noise for the point (epsilon, alpha)."""
         seed = self.point_seed(epsilon, alpha)
-        return initial_state(self.grid(), mean=self.mean, noise=self.noise, seed=seed)
+        model = self.model(epsilon, alpha)  # no grains outside a container
+        return model.initial_state(
+            self.grid(), mean=self.mean, noise=self.noise, seed=seed
+        )
 
     @property
     def period(self) -> int:

@@ -1,11 +1,12 @@
-"""Measure the wall and container scenes over seeds 0 to 4 (what their descriptions say).
+"""Measure the wall and container scenes over seeds 0 to 4 (for their descriptions).
 
 For each scene and seed: the kind of the last two states (classified inside the
-container), and for the stripe scenes the orientation of the stripes at the walls:
-in the band within one wavelength of a wall (corners left out), the share of the
-squared gradient along the wall, ``perpendicular = <(d/dt sigma)^2> / <|grad
-sigma|^2>`` with t the direction along the wall: 1 for stripes that meet the wall at
-right angles, 0 for stripes parallel to it, 1/2 for no preferred orientation.
+container), and for the scenes with walls the orientation of the pattern at each wall:
+in the band within one wavelength of the wall (corners left out), the share of the
+squared gradient along the wall, ``<(d sigma / dt)^2> / <|grad sigma|^2>`` with t the
+direction along the wall: near 1 for stripes that meet the wall at right angles, near
+0 for stripes parallel to it; a wall counts as "perpendicular" above 2/3, "parallel"
+below 1/3, "mixed" between.
 
 Run: ``NUMBA_NUM_THREADS=1 python studies/walls/scenes.py [NAME ...]``; writes
 ``studies/walls/results/scenes.json``.
@@ -36,22 +37,33 @@ SCENES = [
 RESULTS = Path(__file__).with_name("results") / "scenes.json"
 
 
-def wall_orientation(data: np.ndarray, periodic, wavelength: float) -> float | None:
-    """The share of the squared gradient along the walls, in bands one wavelength
-    wide (None without walls)."""
-    band = max(2, int(round(wavelength)))
+def wall_orientation(data: np.ndarray, periodic, wavelength: float) -> list[float]:
+    """For each wall, the share of the squared gradient along it in the band one
+    wavelength wide beside it (corners left out)."""
+    band = max(2, round(wavelength))
     g0, g1 = np.gradient(data)
-    along, total = 0.0, 0.0
-    inner = slice(band, data.shape[0] - band)  # leave the corners out
+    inner = slice(band, data.shape[0] - band)
+    shares = []
     for axis, wraps in enumerate(periodic):
         if wraps:
             continue
+        tangential = g1 if axis == 0 else g0
         for edge in (slice(0, band), slice(data.shape[axis] - band, None)):
             part = (edge, inner) if axis == 0 else (inner, edge)
-            tangential = g1 if axis == 0 else g0
-            along += float(np.sum(tangential[part] ** 2))
-            total += float(np.sum(g0[part] ** 2 + g1[part] ** 2))
-    return None if total == 0 else along / total
+            total = float(np.sum(g0[part] ** 2 + g1[part] ** 2))
+            shares.append(float(np.sum(tangential[part] ** 2)) / total)
+    return shares
+
+
+def orientation_counts(runs: list[dict]) -> dict[str, int]:
+    """How many walls the stripes meet at right angles, run parallel to, or neither
+    (share above 2/3, below 1/3, between)."""
+    shares = [share for run in runs for share in run.get("perpendicular", [])]
+    return {
+        "perpendicular": sum(share > 2 / 3 for share in shares),
+        "parallel": sum(share < 1 / 3 for share in shares),
+        "mixed": sum(1 / 3 <= share <= 2 / 3 for share in shares),
+    }
 
 
 def measure(name: str, seed: int) -> dict:
@@ -83,10 +95,13 @@ def main() -> None:
         runs = [measure(name, seed) for seed in range(5)]
         expected = get_scene(name).expected
         shown = sum(expected in run["kinds"] for run in runs)
+        walls = orientation_counts(runs)
         results[name] = {"expected": expected, "shown": shown, "runs": runs}
-        print(name, shown, [r["kinds"] for r in runs],
-              [round(r.get("perpendicular") or 0, 2) for r in runs],
-              round(sum(r["seconds"] for r in runs)), "s", flush=True)
+        if any(walls.values()):
+            results[name]["walls"] = walls
+        seconds = sum(run["seconds"] for run in runs)
+        kinds = [run["kinds"] for run in runs]
+        print(f"{name}: {shown}/5 {kinds} walls {walls} ({seconds:.0f} s)", flush=True)
         RESULTS.parent.mkdir(exist_ok=True)
         write_json(RESULTS, results, indent=1)
 
