@@ -27,6 +27,7 @@ apply to patterns of any size and on any grid spacing.
    dominant_wavelength
    classify
    find_oscillons
+   inscribed_window
    census
    structure_centre
    period
@@ -62,6 +63,7 @@ from .oscillons import (
     structure_centre,
 )
 from .period import STATIC_ATOL, period
+from .region import inscribed_window
 from .spectra import (
     FLAT_AMPLITUDE,
     MIN_REPEATS,
@@ -104,6 +106,7 @@ __all__ = [
     "dominant_wavelength",
     "find_fronts",
     "find_oscillons",
+    "inscribed_window",
     "is_flat",
     "pattern_field",
     "period",

@@ -34,10 +34,11 @@ def test_scene_shows_its_result(name):
     if scene.quick_size is not None:
         scene = scene.with_overrides(size=scene.quick_size)
     initial, final = run(scene)
-    result = classify(final)
+    inside = scene.make_equation().inside(final.grid)  # classified in the container
+    result = classify(final, inside=inside)
     assert result.kind == scene.expected, result
     if scene.grows:
-        assert result.coverage > 1.5 * classify(initial).coverage
+        assert result.coverage > 1.5 * classify(initial, inside=inside).coverage
     if scene.expected == "localized":
         assert 0 < result.coverage < 0.5
 
