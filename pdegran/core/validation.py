@@ -166,7 +166,7 @@ def check_container_spec(container: Any) -> str | np.ndarray | None:
 
 
 def circle_mask(grid) -> np.ndarray:
-    """The cells of `grid` whose centres r satisfy |r - c| <= rho (the circular cell).
+    """The cells of `grid` whose centres r lie within rho of c (the circular cell).
 
     c is the grid's centre and rho half its shorter side.
 

@@ -9,7 +9,8 @@ Three measurements (README.md):
    of the next transfer counted there), per seed.
 2. ``onset``: the alpha above which noise grows at eps = 0, in a box and on the
    periodic grid, by bisection: a run grows when the standard deviation of the
-   density at step 300 exceeds the one at step 150 or 0.1 (a pattern formed).
+   density at step 300 exceeds the one at step 150 (and round-off) or 0.1 (a
+   pattern formed).
 3. ``column``: one column of the phase diagram (Fig. 4) at eps = -3, ramps up and
    down in alpha, in a circular cell and on the periodic grid (pdegran.sweeps with
    ``walls="box", container="circle"``).
@@ -109,14 +110,21 @@ PATTERN_STD = 0.1
 a pattern formed"""
 
 
+ROUND_OFF_STD = 1e-9
+"""float: a standard deviation below this (1e-10 of the mean density) is round-off:
+the noise decayed"""
+
+
 def grows(alpha: float, size: int, walls: bool, seed: int) -> bool:
     """Whether noise grows at eps = 0 and this alpha: the standard deviation at step
-    300 exceeds the one at step 150, or a pattern formed."""
+    300 exceeds the one at step 150 (and is above round-off), or a pattern formed."""
     eq = pdegran.GranularPDE(alpha=alpha, epsilon=0)
     state = eq.initial_state(grid(size, walls), seed=seed)
     middle = eq.solve(state, t_range=150, tracker=None)
     final = eq.solve(middle, t_range=(150, 300), tracker=None)
     spread = final.data.std()
+    if spread < ROUND_OFF_STD:  # decayed to round-off, whose level wanders
+        return False
     return bool(spread > middle.data.std() or spread > PATTERN_STD)
 
 

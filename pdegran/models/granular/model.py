@@ -129,7 +129,7 @@ class GranularPDE(MapPDE):
             raise ValueError(msg)
         self.container = check_container_spec(container)
         if diffusion_method is None:
-            diffusion_method = "spectral" if container is None else "container-exact"
+            diffusion_method = self.default_diffusion_method
         # the model's values go through Condition's checks, too
         defaults = Condition(
             alpha=1,
@@ -159,6 +159,11 @@ class GranularPDE(MapPDE):
         self.slope, self.mobility = slope, mobility
         methods = [cond.diffusion_method for cond in self.conditions]
         self.diffusion_options = check_method_options(diffusion_options, methods)
+
+    @property
+    def default_diffusion_method(self) -> str:
+        """str: "spectral", or "container-exact" in a container"""
+        return "spectral" if self.container is None else "container-exact"
 
     @property
     def parameters(self) -> dict[str, Any]:
@@ -192,8 +197,7 @@ class GranularPDE(MapPDE):
             func = getattr(self, name)
             if func is not default:
                 args.append(f"{name}={function_name(func)}")
-        default_method = "spectral" if self.container is None else "container-exact"
-        if self.diffusion_method != default_method:
+        if self.diffusion_method != self.default_diffusion_method:
             args.append(f"diffusion_method={self.diffusion_method!r}")
         if self.diffusion_steps is not None:
             args.append(f"diffusion_steps={self.diffusion_steps}")
