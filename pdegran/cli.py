@@ -25,6 +25,8 @@ parameters (--set KEY=VALUE, repeatable):
   radius=6 diffusion=3.65 c=0.7 steps=200 size=64 spacing=1 seed=3   the scene's
   disc=area diffusion_method=euler diffusion_steps=16 dtype=float32   how the map is
                             computed (granular scenes; docs/guide/accuracy.md)
+  walls=box container=circle   walls (periodic, box, channel) and a container
+                            (circle, none) of a granular scene (docs/guide/walls.md)
   r=1.4 beta=4              coupled map (ccm-*): every condition's r, the filter's beta
   gamma=2.8 omega=3 alpha=0.2 rho0=0.5 dt=0.05   order-parameter model (ta-*)
 negative values work as written: --set epsilon=-3
@@ -225,6 +227,8 @@ parameters (--set KEY=VALUE, repeatable):
   check_every=20
   carry_up=0                start every up point from fresh noise (default 1:
                             carry a pattern on to the next alpha)
+  walls=box container=circle   every point in a box (or walls=channel) and a
+                            circular cell (docs/guide/walls.md)
   conditions.1.epsilon=3    alternate the swept condition with one at epsilon 3
                             (conditions.N.KEY fixes KEY of condition N; alpha and
                             epsilon not fixed are the point's)
