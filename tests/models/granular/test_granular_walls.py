@@ -115,3 +115,18 @@ def test_parameters_name_the_container_as_json():
     rows = json.loads(json.dumps(model(container=mask).parameters))["container"]
     assert rows == ["000", "010", "010", "000"]
     assert np.array_equal(np.array([[c == "1" for c in r] for r in rows]), mask)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("periodic", "container"), [(False, None), (True, "circle")])
+def test_map_conserves_mass_over_1000_steps(periodic, container):
+    """Both stages over 1000 steps: mass to 1e-12, the outside empty."""
+    eq = model(container=container)
+    grid = box(periodic=periodic)
+    state = eq.initial_state(grid, seed=2, noise=1)
+    mass = state.data.sum()
+    result = eq.solve(state, t_range=1000, tracker=None)
+    assert result.data.sum() == pytest.approx(mass, rel=1e-12)
+    inside = eq.inside(grid)
+    if inside is not None:
+        assert not result.data[~inside].any()
