@@ -198,3 +198,20 @@ def test_bad_periodicity_is_refused(periodic):
         pdegran.transfer(
             np.ones((12, 12)), alpha=1, epsilon=0, radius=2, periodic=periodic
         )
+
+
+@pytest.mark.parametrize("disc", ["lattice", "area"])
+def test_float32_with_walls_and_a_container_follows_the_twin(rng, disc):
+    """The float32 kernel in a domain stays within float32 round-off of the twin."""
+    periodic, mask = domain("circle in a box", (40, 40))
+    density = state_in(rng, (40, 40), "rough", mask).astype(np.float32)
+    where = {"periodic": periodic, "container": mask, "disc": disc}
+    params = {"alpha": 3.0, "epsilon": -2.0, "radius": 4.5}
+    compiled = pdegran.transfer(density, **params, **where)
+    assert compiled.dtype == np.float32
+    reference, _ = transfer_numpy(density, **params, **where)
+    np.testing.assert_allclose(compiled, reference, rtol=1e-4, atol=1e-4 * 20)
+    assert not compiled[~mask].any()
+    assert compiled.sum(dtype=float) == pytest.approx(
+        density.sum(dtype=float), rel=1e-5
+    )
