@@ -7,6 +7,7 @@ module                    what it holds
 ``condition``             :class:`Condition`, the parameters of one collision
 ``functions``             the slope function G and the mobility function M_eps
 ``disc``                  the interaction disc: lattice points or covered cell areas
+``domain``                which cells are inside (walls, a container), for the kernel
 ``transfer``              the first stage (:class:`TransferStage`, :func:`transfer`)
 ``diffusion``             the second stage and its methods, a subpackage
                           (:class:`DiffusionStage`, :func:`diffuse`)

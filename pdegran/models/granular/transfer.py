@@ -22,7 +22,8 @@ from ...core.validation import (
 )
 from ._transfer_kernel import transfer_kernel
 from .condition import Condition
-from .disc import Disc, check_disc, make_disc
+from .disc import check_disc, make_disc
+from .domain import Domain
 from .functions import (
     check_functions,
     paper_mobility,
@@ -88,10 +89,11 @@ class TransferStage:
         self.domain = Domain(self.shape, periodic, inside, self.pad)
         statuses = self.disc.statuses
         if self.domain.walled and disc_kind == "lattice":
-            sizes = np.unique(self.domain.sizes(self.disc, np.float64))
-            sizes = sizes[sizes > 0].astype(int)
+            # the neighbours inside of each site: K(r), and its statuses k / K(r)
+            counts = self.domain.sizes(self.disc, np.float64).astype(np.int64)
+            sizes = np.unique(counts)
             statuses = np.unique(
-                np.concatenate([np.arange(1, k + 1) / k for k in sizes])
+                np.concatenate([np.arange(1, k + 1) / k for k in sizes[sizes > 0]])
             )
         check_functions(
             slope,
@@ -112,7 +114,6 @@ class TransferStage:
             self._scale_args = (self._scale_table(mobility, self.disc_size),)
         elif disc_kind == "lattice":
             # a table per size K(r) that occurs; each site indexes its own
-            counts = self.domain.sizes(self.disc, np.float64).astype(np.int64)
             sizes, rows = np.unique(counts, return_inverse=True)
             tables = np.zeros((sizes.size, self.disc_size + 1), self.dtype)
             for row, size in enumerate(sizes):
@@ -169,71 +170,6 @@ class TransferStage:
                 self._domain_args,
             )
         )
-
-
-class Domain:
-    """Which cells of a grid are inside: walls on axes that are not periodic, and a
-    container (a mask) on any grid."""
-
-    def __init__(
-        self,
-        shape: tuple[int, int],
-        periodic: tuple[bool, bool],
-        inside: np.ndarray | None,
-        pad: int,
-    ):
-        """
-        Args:
-            shape (tuple): Number of grid points (n0, n1)
-            periodic (tuple): Whether each axis is periodic
-            inside (:class:`~numpy.ndarray`, optional): The container's mask
-            pad (int): Width of the halo around the grid (the disc's reach)
-        """
-        self.periodic = tuple(bool(p) for p in periodic)
-        self.inside = None if inside is None else np.asarray(inside, dtype=bool)
-        if self.inside is not None and self.inside.shape != tuple(shape):
-            msg = f"The mask has shape {self.inside.shape}, not the grid's {shape}"
-            raise ValueError(msg)
-        self.shape, self.pad = tuple(shape), pad
-        self.walled = not all(self.periodic) or self.inside is not None
-        """bool: whether some cells (a halo on a wall axis included) are outside"""
-
-    @property
-    def mask(self) -> np.ndarray:
-        """:class:`~numpy.ndarray`: True for the cells inside, of the grid's shape"""
-        return np.ones(self.shape, bool) if self.inside is None else self.inside
-
-    def padded_mask(self) -> np.ndarray:
-        """The mask with a halo of `pad` cells: periodic images on periodic axes,
-        outside (False) on wall axes."""
-        mask = self.mask
-        for axis, periodic in enumerate(self.periodic):
-            width = [(0, 0), (0, 0)]
-            width[axis] = (self.pad, self.pad)
-            mode = "wrap" if periodic else "constant"
-            mask = np.pad(mask, width, mode=mode)
-        return mask
-
-    def sizes(self, disc: Disc, dtype: DTypeLike) -> np.ndarray:
-        """S(N(r)) / dx^2 of every site: the weights of its neighbours inside, summed
-        in the disc's order (the kernel's), in `dtype`; zero outside."""
-        padded, pad = self.padded_mask(), self.pad
-        n0, n1 = self.shape
-        total = np.zeros(self.shape, dtype)
-        zero = np.zeros((), dtype)
-        weights = disc.weights.astype(dtype)
-        for di, dj, weight in zip(disc.di, disc.dj, weights, strict=True):
-            neighbour = padded[pad + di : pad + di + n0, pad + dj : pad + dj + n1]
-            total += np.where(neighbour, weight, zero)
-        return np.where(self.mask, total, zero)
-
-    def kernel_args(self) -> tuple:
-        """The kernel's `domain`: padded cells and sites outside (empty if none)."""
-        if not self.walled:
-            return ()
-        rows, cols = np.nonzero(~self.padded_mask())
-        site_rows, site_cols = np.nonzero(~self.mask)
-        return tuple(a.astype(np.int64) for a in (rows, cols, site_rows, site_cols))
 
 
 def _apply_transfer(
