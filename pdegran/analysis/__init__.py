@@ -2,9 +2,14 @@
 
 One module per job: :mod:`~pdegran.analysis.spectra`,
 :mod:`~pdegran.analysis.classification`, :mod:`~pdegran.analysis.oscillons`,
-:mod:`~pdegran.analysis.fronts` (kinks) and :mod:`~pdegran.analysis.period`; their
+:mod:`~pdegran.analysis.fronts` (kinks), :mod:`~pdegran.analysis.period` and
+:mod:`~pdegran.analysis.region` (the window analysed in a container); their
 public names are re-exported here. The analysis
 knows fields and arrays only, not the models, the solver or the kernels.
+
+In a container the functions take its mask as an array (``inside=``) and analyse
+the largest rectangle inside it (:mod:`~pdegran.analysis.region`); on a grid with
+walls the whole grid is that window.
 
 The functions work on any scalar field on a two-dimensional periodic
 :class:`~pde.grids.CartesianGrid` and on plain two-dimensional arrays, which are
@@ -22,6 +27,7 @@ apply to patterns of any size and on any grid spacing.
    dominant_wavelength
    classify
    find_oscillons
+   inscribed_window
    census
    structure_centre
    period
@@ -57,6 +63,7 @@ from .oscillons import (
     structure_centre,
 )
 from .period import STATIC_ATOL, period
+from .region import inscribed_window
 from .spectra import (
     FLAT_AMPLITUDE,
     MIN_REPEATS,
@@ -99,6 +106,7 @@ __all__ = [
     "dominant_wavelength",
     "find_fronts",
     "find_oscillons",
+    "inscribed_window",
     "is_flat",
     "pattern_field",
     "period",

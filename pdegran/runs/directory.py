@@ -188,6 +188,12 @@ class RunDirectory:
             reason = f"{err}; replace the run with --overwrite"
             raise DamagedFileError(path, reason) from None
 
+def _remove_folders(folders: Sequence[Path]) -> None:
+    """Remove the folders that are empty, innermost first."""
+    for folder in folders:
+        with contextlib.suppress(OSError):
+            folder.rmdir()
+
 
 def _flat(value: Any, prefix: str = "") -> dict[str, Any]:
     """Nested dicts and lists as one dict with dotted keys."""

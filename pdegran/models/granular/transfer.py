@@ -2,7 +2,8 @@
 
 :class:`TransferStage` holds what one grid and one condition need (disc offsets, work
 arrays, compiled kernel), so the solver's loop only calls it. The functions
-:func:`transfer` and :func:`case2_fraction` apply it once to a plain periodic 2-D array.
+:func:`transfer` and :func:`case2_fraction` apply it once to a plain 2-D array
+(periodic, or with walls and a container).
 """
 
 from __future__ import annotations
@@ -16,10 +17,14 @@ from ...core.validation import (
     check_dtype,
     check_finite_number,
     check_slope_range,
+    check_mask,
+    check_outside_empty,
+    check_periodic,
 )
 from ._transfer_kernel import transfer_kernel
 from .condition import Condition
 from .disc import check_disc, make_disc
+from .domain import Domain
 from .functions import (
     check_functions,
     paper_mobility,
@@ -42,6 +47,11 @@ class TransferStage:
     :math:`\\sigma(r)` every demand is met (Case 1), otherwise all of :math:`\\sigma(r)`
     leaves in proportion to the demands (Case 2). All outflows use the same state.
     The disc (:mod:`~pdegran.models.granular.disc`) is the condition's `disc`.
+
+    In a domain with walls (axes that are not periodic) or a container, N(r) holds
+    only the cells inside, :math:`N(r) = \\{r' \\text{ inside} \\mid 0 < |r' - r|
+    \\le R\\}`, and S(N(r)) is per site: the paper's formulas with N taken literally.
+    Cells outside hold no grains, send and receive nothing.
     """
 
     def __init__(
@@ -53,6 +63,8 @@ class TransferStage:
         slope: Callable = paper_slope,
         mobility: Callable = paper_mobility,
         dtype: DTypeLike = np.float64,
+        periodic: tuple[bool, bool] = (True, True),
+        inside: np.ndarray | None = None,
     ):
         """
         Args:
@@ -63,21 +75,34 @@ class TransferStage:
             slope (callable): Slope function ``slope(x, c)``
             mobility (callable): Mobility function ``mobility(status, epsilon)``
             dtype: The density's type, float64 or float32; the stage computes in it
+            periodic (tuple): Whether each axis is periodic; an axis that is not has
+                walls at both ends
+            inside (:class:`~numpy.ndarray`, optional): The container, a boolean
+                mask of `shape` (True = inside); all cells are inside if omitted
         """
         self.dtype = check_dtype(dtype)
         disc_kind = condition.disc or "lattice"
         check_disc(condition.radius, dx, shape, disc_kind)
         self.disc = make_disc(condition.radius, dx, disc_kind)
+        self.condition = condition
+        self.shape = tuple(shape)
+        self.pad = self.disc.reach
+        self.domain = Domain(self.shape, periodic, inside, self.pad)
+        statuses = self.disc.statuses
+        if self.domain.walled and disc_kind == "lattice":
+            # the neighbours inside of each site: K(r), and its statuses k / K(r)
+            counts = self.domain.sizes(self.disc, np.float64).astype(np.int64)
+            sizes = np.unique(counts)
+            statuses = np.unique(
+                np.concatenate([np.arange(1, k + 1) / k for k in sizes[sizes > 0]])
+            )
         check_functions(
             slope,
             mobility,
             c=condition.c,
             epsilon=condition.epsilon,
-            statuses=self.disc.statuses,
+            statuses=statuses,
         )
-        self.condition = condition
-        self.shape = tuple(shape)
-        self.pad = self.disc.reach
         padded_shape = (shape[0] + 2 * self.pad, shape[1] + 2 * self.pad)
         work = (padded_shape, padded_shape, shape, shape, shape)
         self._work = tuple(np.empty(size, self.dtype) for size in work)
@@ -85,17 +110,28 @@ class TransferStage:
         weights = disc.weights.astype(self.dtype)
         self._disc = (disc.di, disc.dj, weights)
         self._c = scalar(condition.c)
-        if disc_kind == "lattice":
-            # beyond float32's range every demand exceeds what a site holds anyway
-            table = np.minimum(self._scale_table(mobility), np.finfo(self.dtype).max)
-            self._scale_args = (table.astype(self.dtype),)
+        walled = self.domain.walled
+        if disc_kind == "lattice" and not walled:
+            self._scale_args = (self._scale_table(mobility, self.disc_size),)
+        elif disc_kind == "lattice":
+            # a table per size K(r) that occurs; each site indexes its own
+            sizes, rows = np.unique(counts, return_inverse=True)
+            tables = np.zeros((sizes.size, self.disc_size + 1), self.dtype)
+            for row, size in enumerate(sizes):
+                if size > 0:  # no neighbour inside: the site sends nothing
+                    tables[row, : size + 1] = self._scale_table(mobility, size)
+            self._scale_args = (tables, rows.reshape(self.shape).astype(np.int64))
         else:
             # S(N) summed in the kernel's order, so that a peak's status is exactly 1
-            size = np.add.accumulate(weights)[-1]
+            if walled:
+                size = self.domain.sizes(self.disc, self.dtype)
+            else:
+                size = np.add.accumulate(weights)[-1]
             alpha, epsilon = scalar(condition.alpha), scalar(condition.epsilon)
             self._scale_args = (alpha, epsilon, size)
         self._slope = python_function(slope)
-        self._kernel = transfer_kernel(slope, mobility, disc_kind)
+        self._domain_args = self.domain.kernel_args()
+        self._kernel = transfer_kernel(slope, mobility, disc_kind, domain=walled)
 
     def check_range(self, density: np.ndarray) -> None:
         """Refuse a density so large that the sums of slopes could overflow.
@@ -114,13 +150,15 @@ class TransferStage:
         """int: number K of offsets in the interaction region"""
         return self.disc.size
 
-    def _scale_table(self, mobility: Callable) -> np.ndarray:
+    def _scale_table(self, mobility: Callable, size: int) -> np.ndarray:
         """alpha / K * M(k / K) for k = 0..K lower neighbours (lattice disc only)."""
-        cond, size = self.condition, self.disc_size
+        cond = self.condition
         status = np.arange(1, size + 1) / size
         mobility = python_function(mobility)(status, cond.epsilon)
-        with np.errstate(over="ignore"):  # inf: the caller clips it
-            return np.concatenate([[0.0], cond.alpha / size * mobility])
+        with np.errstate(over="ignore"):  # inf, clipped: such a demand is Case 2
+            table = np.concatenate([[0.0], cond.alpha / size * mobility])
+        # beyond float32's range every demand exceeds what a site holds anyway
+        return np.minimum(table, np.finfo(self.dtype).max).astype(self.dtype)
 
     def __call__(self, density: np.ndarray, out: np.ndarray | None = None) -> int:
         """Apply the transfer to `density` (which may be `out` itself).
@@ -138,15 +176,30 @@ class TransferStage:
             out = density
         return int(
             self._kernel(
-                density, out, self._work, self._disc, self._c, self._scale_args
+                density,
+                out,
+                self._work,
+                self._disc,
+                self._c,
+                self._scale_args,
+                self._domain_args,
             )
         )
 
 
-def _apply_transfer(density, dx, slope, mobility, **params) -> tuple[np.ndarray, int]:
-    """Check the arguments and run one transfer; return the result and Case-2 count."""
+def _apply_transfer(
+    density, dx, slope, mobility, periodic, container, **params
+) -> tuple[np.ndarray, int, int]:
+    """Check the arguments and run one transfer.
+
+    Returns:
+        tuple: the result, the Case-2 count and the number of sites inside
+    """
     data = np.ascontiguousarray(check_density(density))
     dx = check_finite_number(dx, "dx", minimum=0, strict=True)
+    periodic = check_periodic(periodic)
+    inside = check_mask(container, data.shape)
+    check_outside_empty(data, inside)
     stage = TransferStage(
         data.shape,
         dx,
@@ -154,10 +207,13 @@ def _apply_transfer(density, dx, slope, mobility, **params) -> tuple[np.ndarray,
         slope=slope,
         mobility=mobility,
         dtype=data.dtype,
+        periodic=periodic,
+        inside=inside,
     )
     stage.check_range(data)
     out = np.empty_like(data)
-    return out, stage(data, out)
+    sites = data.size if inside is None else int(inside.sum())
+    return out, stage(data, out), sites
 
 
 def transfer(
@@ -171,11 +227,13 @@ def transfer(
     slope: Callable = paper_slope,
     mobility: Callable = paper_mobility,
     disc: str = "lattice",
+    periodic: bool | tuple[bool, bool] = True,
+    container: np.ndarray | None = None,
 ) -> np.ndarray:
-    """The density after the first stage (grain transfer) on a periodic grid.
+    """The density after the first stage (grain transfer) on a grid.
 
     Args:
-        density (:class:`~numpy.ndarray`): Periodic 2-D density sigma_n
+        density (:class:`~numpy.ndarray`): 2-D density sigma_n
         alpha (float): Transfer strength (> 0)
         epsilon (float): Mobility exponent
         radius (float): Radius R of the interaction region (in units of dx)
@@ -184,6 +242,10 @@ def transfer(
         slope (callable): Slope function ``slope(x, c)``
         mobility (callable): Mobility function ``mobility(status, epsilon)``
         disc (str): Discretization of the disc, "lattice" or "area"
+        periodic (bool or tuple): Whether each axis is periodic (one value for both);
+            an axis that is not has walls at both ends
+        container (:class:`~numpy.ndarray`, optional): Boolean mask of the cells
+            inside (True); the cells outside must hold no grains
 
     Returns:
         :class:`~numpy.ndarray`: the density sigma'_{n+1}, of the input's type if it
@@ -191,7 +253,9 @@ def transfer(
     """
     params = {"alpha": alpha, "epsilon": epsilon, "radius": radius, "c": c}
     params["disc"] = disc
-    return _apply_transfer(density, dx, slope, mobility, **params)[0]
+    return _apply_transfer(density, dx, slope, mobility, periodic, container, **params)[
+        0
+    ]
 
 
 def case2_fraction(
@@ -205,6 +269,8 @@ def case2_fraction(
     slope: Callable = paper_slope,
     mobility: Callable = paper_mobility,
     disc: str = "lattice",
+    periodic: bool | tuple[bool, bool] = True,
+    container: np.ndarray | None = None,
 ) -> float:
     """Fraction of sites whose grains all leave (Case 2) in the next transfer.
 
@@ -220,11 +286,16 @@ def case2_fraction(
         slope (callable): Slope function ``slope(x, c)``
         mobility (callable): Mobility function ``mobility(status, epsilon)``
         disc (str): Discretization of the disc, "lattice" or "area"
+        periodic (bool or tuple): Whether each axis is periodic (one value for both)
+        container (:class:`~numpy.ndarray`, optional): Boolean mask of the cells
+            inside (True)
 
     Returns:
-        float: the fraction in [0, 1]
+        float: the fraction in [0, 1] of the sites inside
     """
     params = {"alpha": alpha, "epsilon": epsilon, "radius": radius, "c": c}
     params["disc"] = disc
-    _, case2 = _apply_transfer(density, dx, slope, mobility, **params)
-    return case2 / np.size(density)
+    _, case2, sites = _apply_transfer(
+        density, dx, slope, mobility, periodic, container, **params
+    )
+    return case2 / sites
