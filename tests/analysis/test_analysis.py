@@ -412,6 +412,26 @@ def test_period_none(rng):
     assert period(cycle + cycle[:1]) == 4
 
 
+@pytest.mark.parametrize("p", [3, 6, 8])
+def test_period_among_other_candidates(p, rng):
+    """Periods other than 1, 2 and 4 are found where they are asked for; the
+    smallest that fits wins, and one not asked for is not returned."""
+    cycle = [rng.uniform(0, 10, (16, 16)) for _ in range(p)]
+    states = [cycle[n % p] for n in range(3 * p)]
+    assert period(states) is None  # 1, 2 or 4 by default
+    assert period(states, periods=range(1, 13)) == p
+    assert period(states, periods=(2 * p, p, 1)) == p
+    assert period(states, periods=(2, 5)) is None
+
+
+def test_period_refuses_bad_candidates():
+    """Candidate periods are integers >= 1."""
+    states = [np.zeros((4, 4)), np.ones((4, 4))]
+    for bad in ([0], [2.5], ["2"]):
+        with pytest.raises(ValueError, match="a period must be an integer >= 1"):
+            period(states, periods=bad)
+
+
 def test_variation_longer_than_the_box_is_not_a_pattern():
     """A single wave across the box has no admissible wavelength: not stripes."""
     grid = pde.CartesianGrid([[0, 32], [0, 32]], 32, periodic=True)
