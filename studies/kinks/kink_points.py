@@ -1,0 +1,129 @@
+"""The points of the kink study: one Dask task per (alpha, eps, seed).
+
+A point is the ``kink`` scene at another condition: straight stripes grown at
+(alpha, eps) from a plane wave (its source scene, 200 collisions) cut into two domains
+of opposite phase (:class:`~pdegran.scenes.KinkOf`), then run at the same condition
+with the kink tracker. Every task is a plain function of plain values, which Dask
+workers import from this module (``run.py`` imports it by name).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from pdegran.analysis import classify
+from pdegran.scenes import get_scene
+from pdegran.trackers import KinkTracker
+
+LENGTH = 64
+"""int: side of the kink scene's box (its fronts start at 0 and 32)"""
+SPEED_LIMIT = 0.01
+"""float: below this speed (cells per collision, 1 cell in 100) a front stays"""
+MEET = 12.8
+"""float: fronts closer than a wavelength when lost have met"""
+FATES = (
+    "stay",
+    "drift",
+    "annihilate (met)",
+    "annihilate (in place)",
+    "broke up",
+    "decayed",
+)
+"""tuple: what the two kinks do"""
+
+
+def scene_at(alpha: float, epsilon: float, seed: int, steps: int):
+    """The kink scene at (alpha, eps): its source's stripes grown there too."""
+    scene = get_scene("kink")
+    source = scene.initial.source.with_overrides(alpha=alpha, epsilon=epsilon)
+    scene = scene.with_overrides(alpha=alpha, epsilon=epsilon, seed=seed, steps=steps)
+    return dataclasses.replace(
+        scene, initial=dataclasses.replace(scene.initial, source=source)
+    )
+
+
+def unwrap(series: list, start: tuple[float, float]) -> np.ndarray:
+    """Positions of the two fronts over the records, each followed to its nearest
+    position at the next record across the periodic box (NaN once lost)."""
+    tracks = np.full((len(series), 2), np.nan)
+    last = np.array(start, dtype=float)
+    for n, positions in enumerate(series):
+        if len(positions) != 2:
+            break
+        found = np.asarray(positions, dtype=float)
+        for i in range(2):
+            near = found + LENGTH * np.round((last[i] - found) / LENGTH)
+            last[i] = near[np.argmin(np.abs(near - last[i]))]
+        tracks[n] = last
+    return tracks
+
+
+def fate(tracks: np.ndarray, data: dict, speed: float) -> str:
+    """What the kinks did over the run (see :data:`FATES`): decayed where the
+    pattern's amplitude fell below half its first when they were lost."""
+    alive = ~np.isnan(tracks[:, 0])
+    if alive.all():
+        return "stay" if speed < SPEED_LIMIT else "drift"
+    lost = int(np.argmin(alive))
+    if data["amplitude"][lost] < data["amplitude"][0] / 2:
+        return "decayed"
+    if data["count"][lost] > 2 or lost == 0:
+        return "broke up"
+    gap = abs(tracks[lost - 1, 1] - tracks[lost - 1, 0])
+    return (
+        "annihilate (met)"
+        if min(gap, LENGTH - gap) < MEET
+        else ("annihilate (in place)")
+    )
+
+
+def run_point(alpha: float, epsilon: float, seed: int, steps: int, every: int):
+    """Run the kink scene at (alpha, eps) and follow its two fronts.
+
+    Args:
+        alpha (float): alpha of the condition
+        epsilon (float): eps of the condition
+        seed (int): Noise seed of the source's layer
+        steps (int): Collisions to run the kinks
+        every (int): Collisions between the tracker's looks
+
+    Returns:
+        dict: ``{"record": ...}``: the tracker's series, the tracks, the speed of the
+        fronts (the median of their fitted speeds while both are found, cells per
+        collision), their lifetime and fate
+    """
+    scene = scene_at(alpha, epsilon, seed, steps)
+    state, eq = scene.create()
+    start_kind = classify(state).kind
+    tracker = KinkTracker(interrupts=every)
+    final = eq.solve(state, t_range=steps, tracker=[tracker])
+    data = tracker.to_dict()
+    times = np.asarray(data["time"], dtype=float)
+    tracks = unwrap(data["positions"], (0.0, LENGTH / 2))
+    alive = ~np.isnan(tracks[:, 0])
+    lost = None if alive.all() else int(np.argmin(alive))
+    n = len(times) if lost is None else lost
+    velocities = [np.nan, np.nan]
+    if n >= 3:
+        velocities = [float(np.polyfit(times[:n], tracks[:n, i], 1)[0]) for i in (0, 1)]
+    speed = float(np.mean(np.abs(velocities)))
+    record = {
+        "alpha": alpha,
+        "epsilon": epsilon,
+        "seed": seed,
+        "steps": steps,
+        "velocities": [None if np.isnan(v) else v for v in velocities],
+        "speed": None if np.isnan(speed) else speed,
+        "lifetime": None if lost is None else float(times[lost]),
+        "fate": fate(tracks, data, speed if n >= 3 else np.inf),
+        "start_kind": start_kind,
+        "final_kind": classify(final).kind,
+        "width": float(np.nanmean(data["widths"][0])) if data["count"][0] else None,
+        "amplitude": [float(a) for a in data["amplitude"]],
+        "time": times.tolist(),
+        "count": [int(c) for c in data["count"]],
+        "tracks": [[None if np.isnan(x) else float(x) for x in row] for row in tracks],
+    }
+    return {"record": record}

@@ -1,0 +1,171 @@
+"""Kinks between f/2 stripe domains of opposite phase: drift, stay or annihilate?
+
+Every point is the ``kink`` scene at another condition (alpha, eps): straight stripes
+grown at that condition from a plane wave (200 collisions, 64^2, five wavelengths),
+cut into two domains of opposite phase with two straight fronts across the stripes
+(at x = 0 and 32), then run for ``--steps`` collisions at the same condition. The
+kink tracker finds the fronts every ``--every`` collisions; each front is followed
+across the periodic box, and its velocity is the slope of a linear fit of its
+position over the records in which both fronts are found. A point's *speed* is the
+mean of the two fronts' |velocity|; its *lifetime* the first record without two
+fronts; its *fate* one of: stay (both fronts to the end, speed below 0.01 cells per
+collision), drift (both to the end, faster), annihilate (met: the fronts were less
+than a wavelength apart when lost; in place: farther), broke up (more fronts), or
+decayed (the pattern's amplitude fell below half). Several noise seeds per point.
+
+Every (alpha, eps, seed) is a task (``kink_points.py`` beside this script) run by
+:func:`pdegran.sweeps.drive` and kept in its :class:`~pdegran.sweeps.TaskStore` in
+``--work``, so an interrupted study continues with ``--resume``. Writes into
+``--out``: ``kinks.csv`` (one row per point and seed), ``kink_velocity.png`` (speed
+and lifetime against alpha for every eps) and ``kinks.json`` (settings, fates,
+wall time).
+
+Run: ``python studies/kinks/run.py --work kinks_work --workers 2``
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import json
+import time
+from pathlib import Path
+
+import matplotlib as mpl
+
+mpl.use("Agg")
+import kink_points as kp
+import matplotlib.pyplot as plt
+import numpy as np
+
+from pdegran.core.io import csv_table, write_atomic
+from pdegran.sweeps import Task, TaskStore, connect, drive, single
+
+HERE = Path(__file__).resolve().parent
+COLUMNS = ["alpha", "epsilon", "seed", "fate", "speed", "velocity_0", "velocity_32"]
+COLUMNS += ["lifetime", "width", "start_kind", "final_kind"]
+MARKERS = {
+    "stay": "o",
+    "drift": ">",
+    "annihilate (met)": "x",
+    "annihilate (in place)": "s",
+    "broke up": "*",
+    "decayed": "v",
+}
+
+
+def measure(args) -> list[dict]:
+    """Every (alpha, eps, seed): a task each, kept in the store ``--work``."""
+    store = TaskStore(args.work)
+    keys, chains = [], []
+    for eps in args.epsilons:
+        for alpha in args.alphas:
+            for seed in range(args.seeds):
+                key = f"a{alpha:g}e{eps:g}-s{seed}-t{args.steps}-every{args.every}"
+                fn_args = (alpha, eps, seed, args.steps, args.every)
+                chains.append(single(Task(key, kp.run_point, fn_args)))
+                keys.append(key)
+    with connect(workers=args.workers) as client:
+        args.computed = drive(chains, store, client)
+    return [store.read(key) for key in keys]
+
+
+def table(records: list[dict]) -> bytes:
+    """``kinks.csv``: one row per point and seed."""
+    rows = [
+        [r["alpha"], r["epsilon"], r["seed"], r["fate"], r["speed"],
+         *r["velocities"], r["lifetime"], r["width"], r["start_kind"],
+         r["final_kind"]]
+        for r in records
+    ]  # fmt: skip
+    return csv_table(COLUMNS, rows)
+
+
+def plot(records: list[dict], path: Path, note: str) -> None:
+    """Speed and lifetime of the kinks against alpha, one line per eps."""
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
+    epsilons = sorted({r["epsilon"] for r in records})
+    colors = plt.cm.coolwarm(np.linspace(0, 1, len(epsilons)))
+    steps = max(r["steps"] for r in records)
+    for eps, color in zip(epsilons, colors, strict=True):
+        mine = [r for r in records if r["epsilon"] == eps]
+        alphas = sorted({r["alpha"] for r in mine})
+        speeds, lives = [], []
+        for alpha in alphas:
+            here = [r for r in mine if r["alpha"] == alpha]
+            speed = [r["speed"] for r in here if r["speed"] is not None]
+            speeds.append(np.median(speed) if speed else np.nan)
+            lives.append(np.median([r["lifetime"] or steps for r in here]))
+            for r in here:
+                jitter = alpha * (1 + 0.03 * (r["seed"] - 1))
+                mark = MARKERS[r["fate"]]
+                if r["speed"] is not None:
+                    left.plot(jitter, max(r["speed"], 1e-4), mark, color=color, ms=5)
+                right.plot(jitter, r["lifetime"] or steps, mark, color=color, ms=5)
+        left.plot(alphas, np.maximum(speeds, 1e-4), "-", color=color,
+                  label=f"eps {eps:+g}")  # fmt: skip
+        right.plot(alphas, lives, "-", color=color)
+    left.axhline(kp.SPEED_LIMIT, color="gray", ls=":", lw=1)
+    left.set(xscale="log", yscale="log", xlabel="alpha")
+    left.set_ylabel("speed of the fronts (cells per collision)")
+    right.set(xscale="log", yscale="log", xlabel="alpha")
+    right.set_ylabel(f"lifetime of the kinks (collisions; {steps}: to the end)")
+    left.legend(fontsize=7, ncol=2)
+    handles = [plt.Line2D([], [], marker=m, ls="", color="k") for m in MARKERS.values()]
+    right.legend(handles, list(MARKERS), fontsize=7)
+    fig.suptitle(note, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    """The command line."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=HERE / "results")
+    parser.add_argument("--work", type=Path, default=Path("kinks_work"))
+    parser.add_argument(
+        "--alphas", type=float, nargs="+", default=[2, 3, 4, 6, 8, 11, 15, 20]
+    )
+    parser.add_argument(
+        "--epsilons", type=float, nargs="+", default=[-3, -2, -1, 0, 1, 2, 3]
+    )
+    parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--steps", type=int, default=300)
+    parser.add_argument("--every", type=int, default=2)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--resume", action="store_true", help="continue --work")
+    args = parser.parse_args(argv)
+    if not args.resume and args.work.is_dir() and any(args.work.iterdir()):
+        parser.error(f"{args.work} holds points: pass --resume to continue them")
+    return args
+
+
+def main(argv=None) -> dict:
+    """Run the kinks, write the table, the figure and ``kinks.json``."""
+    args = parse_args(argv)
+    start = time.perf_counter()
+    records = measure(args)
+    wall = time.perf_counter() - start
+    args.out.mkdir(parents=True, exist_ok=True)
+    write_atomic(args.out / "kinks.csv", table(records))
+    note = (
+        f"kink scene at (alpha, eps): 64^2, {args.steps} collisions, {args.seeds} "
+        f"seeds per point, {wall / 60:.1f} min on {args.workers} workers"
+    )
+    plot(records, args.out / "kink_velocity.png", note)
+    fates = collections.Counter(r["fate"] for r in records)
+    settings = {k: v for k, v in vars(args).items() if k != "computed"}
+    summary = {
+        "settings": json.loads(json.dumps(settings, default=str)),
+        "runs": len(records),
+        "computed": args.computed,
+        "fates": dict(sorted(fates.items())),
+        "wall_time_s": wall,
+    }
+    write_atomic(args.out / "kinks.json", json.dumps(summary, indent=1).encode())
+    return summary
+
+
+if __name__ == "__main__":
+    print(json.dumps(main()["fates"]))
