@@ -1,0 +1,79 @@
+"""The kink study (``studies/kinks``): following two fronts across the periodic box,
+their fates, and the script end to end on a tiny range, with its resumption.
+
+The study's modules are not imported here: each test runs its code in the study's
+folder (``python -c``), where they import by name as the script imports them.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+
+
+def test_tracks_fates_and_scene(study_python):
+    """A front that crosses the box's edge is followed on; two fronts that meet
+    annihilate, two lost far apart annihilate in place; the scene at another
+    condition grows its stripes there too."""
+    code = """
+    import numpy as np
+
+    import kink_points as kp
+
+    series = [[1.0, 32.0], [31.8, 63.0], [31.5, 62.9], []]
+    tracks = kp.unwrap(series, (0.0, 32.0))
+    np.testing.assert_allclose(tracks[:3], [[1, 32], [-1, 31.8], [-1.1, 31.5]])
+    assert np.isnan(tracks[3]).all()
+    data = {"count": [2, 2, 2, 0], "amplitude": [2.0, 2.0, 2.0, 2.0]}
+    assert kp.fate(tracks, data, 0.1) == "annihilate (in place)"
+    meeting = kp.unwrap([[10.0, 32.0], [20.0, 25.0], []], (0.0, 32.0))
+    assert kp.fate(meeting, data | {"count": [2, 2, 0]}, 1.0) == "annihilate (met)"
+    assert kp.fate(meeting, {"count": [2, 2, 4], "amplitude": [2] * 3}, 1) == (
+        "broke up"
+    )
+    assert kp.fate(meeting, {"count": [2, 2, 0], "amplitude": [2, 2, 0.5]}, 1) == (
+        "decayed"
+    )
+    still = kp.unwrap([[0.0, 32.0]] * 3, (0.0, 32.0))
+    assert kp.fate(still, data, 0.001) == "stay"
+    assert kp.fate(still, data, 0.1) == "drift"
+
+    scene = kp.scene_at(5.0, -1.0, 3, 40)
+    assert [(c.alpha, c.epsilon) for c in scene.conditions] == [(5.0, -1.0)]
+    source = scene.initial.source
+    assert [(c.alpha, c.epsilon) for c in source.conditions] == [(5.0, -1.0)]
+    assert (scene.seed, scene.steps, source.steps) == (3, 40, 200)
+    """
+    study_python("kinks", code)
+
+
+ARGV = ["--alphas", "8", "--epsilons", "1", "3", "--seeds", "1", "--steps", "40"]
+
+
+@pytest.mark.slow
+def test_study_end_to_end_and_resume(run_study, tree, tmp_path):
+    """Two conditions, 40 collisions: at eps +1 the kinks stay where they start,
+    at eps +3 they are gone within 20 collisions. A resumed study runs nothing and
+    writes the same table."""
+    out, work = tmp_path / "out", tmp_path / "work"
+    argv = ["--out", out, "--work", work, "--workers", "2", *ARGV]
+    run_study("kinks", *argv)
+    with open(out / "kinks.csv") as file:
+        rows = {float(r["epsilon"]): r for r in csv.DictReader(file)}
+    assert rows[1.0]["fate"] == "stay"
+    assert float(rows[1.0]["speed"]) < 0.01
+    assert rows[3.0]["fate"].startswith("annihilate")
+    assert float(rows[3.0]["lifetime"]) <= 20
+    assert (out / "kink_velocity.png").stat().st_size > 10_000
+    before = tree(tmp_path, skip=("kinks.json", "kink_velocity.png"))
+    assert run_study("kinks", *argv, check=False).returncode == 2
+    run_study("kinks", *argv, "--resume")
+    assert json.loads((out / "kinks.json").read_text())["computed"] == 0
+    after = tree(tmp_path, skip=("kinks.json", "kink_velocity.png"))
+    assert after.keys() == before.keys()
+    for path, (content, mtime) in before.items():
+        assert after[path][0] == content, path
+        if path.startswith("work"):
+            assert after[path][1] == mtime
