@@ -379,3 +379,67 @@ register_scene(
     )
 )
 
+
+# period-4 states (studies/period4): a weak collision (alpha 0.1: hardly a grain
+# moves, diffusion alone acts) between strong ones keeps the pattern's sign, so the
+# pattern changes sign every second collision (f/4); two collisions of one strength,
+# then two of another, imprint period 4 on an f/2 pattern
+WEAK_THEN_STRONG = "a weak and a strong collision in turn (alpha 0.1 and 40, eps {eps})"
+register_scene(
+    GranularScene(
+        name="f4-squares",
+        figure="",
+        shows="f/4 squares: a weak and a strong collision in turn",
+        description=(
+            WEAK_THEN_STRONG.format(eps=0)
+            + ": squares that change sign at every strong collision and keep it "
+            "at the weak one, so the state repeats every four collisions (period "
+            "4 for 5 of 5 seeds, squares for 4 of 5, hexagons for seed 1; on 48^2 "
+            "disordered); 64^2, 200 collisions"
+        ),
+        conditions=(Condition(alpha=0.1, epsilon=0), Condition(alpha=40, epsilon=0)),
+        steps=200,
+        size=64,
+        expected="squares",
+    )
+)
+register_scene(
+    GranularScene(
+        name="f4-stripes",
+        figure="",
+        shows="f/4 stripes: a weak and a strong collision in turn",
+        description=(
+            WEAK_THEN_STRONG.format(eps="+3")
+            + ": stripes that change sign every second collision (period 4 and "
+            "stripes for 5 of 5 seeds; on 64^2 stripes for 4 of 5); 48^2, 200 "
+            "collisions"
+        ),
+        conditions=(Condition(alpha=0.1, epsilon=3), Condition(alpha=40, epsilon=3)),
+        steps=200,
+        size=48,
+        expected="stripes",
+    )
+)
+register_scene(
+    GranularScene(
+        name="f4-hexagons",
+        figure="",
+        shows="period-4 hexagons: two weak, two strong collisions",
+        description=(
+            "two collisions at alpha 0.5, then two at alpha 20 (eps 0): hexagons "
+            "that change sign at every collision, as f/2 does, with an amplitude "
+            "that follows the drive, so the state repeats every four collisions "
+            "(period 4 and hexagons for 5 of 5 seeds, on 64^2 too); 48^2, 200 "
+            "collisions"
+        ),
+        conditions=(
+            Condition(alpha=0.5, epsilon=0),
+            Condition(alpha=0.5, epsilon=0),
+            Condition(alpha=20, epsilon=0),
+            Condition(alpha=20, epsilon=0),
+        ),
+        steps=200,
+        size=48,
+        expected="hexagons",
+    )
+)

@@ -15,6 +15,7 @@ import pde
 
 import pdegran
 from pdegran.analysis import classify, period
+from pdegran.scenes import get_scene
 
 PERIODS = tuple(range(1, 13))
 """tuple: the periods tried (a cycle of three conditions may give 3 or 6)"""
@@ -52,6 +53,33 @@ def category(record: dict) -> str:
     return str(p) if p in (1, 2, 4) else "other"
 
 
+def describe(data: list[np.ndarray]) -> dict:
+    """The long-time state of the consecutive states `data` (the last four are the
+    phases: their kinds, standard deviations and signature)."""
+    last = data[-4:]
+    kinds = [classify(s).kind for s in last]
+    step = max(float(np.abs(last[n + 1] - last[n]).max()) for n in range(3))
+    two = max(float(np.abs(last[n + 2] - last[n]).max()) for n in range(2))
+    record = {
+        "period": period(data, periods=PERIODS),
+        "flat": all(kind == "flat" for kind in kinds),
+        "kinds": kinds,
+        "std": [float(np.std(s)) for s in last],
+        "signature": signature(last),
+        # what period 2 misses, against the change per step (period 2: below 0.1)
+        "beyond_2": two / step if step > 0 else 0.0,
+    }
+    return record | {"category": category(record)}
+
+
+def last_states(eq, state, steps: int) -> list[np.ndarray]:
+    """The last :data:`WINDOW` states of a run of `steps` collisions from `state`."""
+    storage = pde.MemoryStorage()
+    times = range(steps - WINDOW + 1, steps + 1)
+    eq.solve(state, steps, tracker=storage.tracker(times))
+    return [field.data.copy() for field in storage]
+
+
 def run_point(conditions: list, size: int, steps: int, seed: int) -> dict:
     """Run a cycle of conditions from noise and say what its long-time state is.
 
@@ -67,26 +95,24 @@ def run_point(conditions: list, size: int, steps: int, seed: int) -> dict:
     cycle = [pdegran.GranularCondition(alpha=a, epsilon=e) for a, e in conditions]
     eq = pdegran.GranularPDE(conditions=cycle)
     grid = pde.CartesianGrid([[0, size], [0, size]], size, periodic=True)
-    storage = pde.MemoryStorage()
-    times = range(steps - WINDOW + 1, steps + 1)
-    eq.solve(eq.initial_state(grid, seed=seed), steps, tracker=storage.tracker(times))
-    data = [field.data.copy() for field in storage]
-    last = data[-4:]
-    kinds = [classify(s).kind for s in last]
-    step = max(float(np.abs(last[n + 1] - last[n]).max()) for n in range(3))
-    two = max(float(np.abs(last[n + 2] - last[n]).max()) for n in range(2))
+    data = last_states(eq, eq.initial_state(grid, seed=seed), steps)
     record = {
         "conditions": [[float(a), float(e)] for a, e in conditions],
         "size": size,
         "steps": steps,
         "seed": seed,
-        "period": period(data, periods=PERIODS),
-        "flat": all(kind == "flat" for kind in kinds),
-        "kinds": kinds,
-        "std": [float(np.std(s)) for s in last],
-        "signature": signature(last),
-        # what period 2 misses, against the change per step (period 2: below 0.1)
-        "beyond_2": two / step if step > 0 else 0.0,
     }
-    record["category"] = category(record)
-    return {"record": record, "states": np.array(last, dtype=np.float32)}
+    record |= describe(data)
+    return {"record": record, "states": np.array(data[-4:], dtype=np.float32)}
+
+
+def run_scene(name: str, seed: int) -> dict:
+    """Run a registered scene with a noise seed; say what its long-time state is.
+
+    Returns:
+        dict: ``{"record": ...}`` (as :func:`run_point`'s, with the scene's name)
+    """
+    scene = get_scene(name).with_overrides(seed=seed)
+    state, eq = scene.create()
+    data = last_states(eq, state, scene.steps)
+    return {"record": {"scene": name, "seed": seed} | describe(data)}

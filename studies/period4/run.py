@@ -20,8 +20,9 @@ Every point is a task (``period4_points.py`` beside this script) run by
 ``--work``, so an interrupted search continues with ``--resume``. Writes into
 ``--out``: ``points.csv`` (one row per point), ``period_map.png`` (the category of
 every point, one panel per family, cycle and eps), ``period4_states.png`` (the four
-phases of one point of each kind of period-4 state found) and ``search.json``
-(settings, counts, wall time).
+phases of one point of each kind of period-4 state found), ``scenes.csv`` (each
+registered ``f4-*`` scene with noise seeds 0 to 4, judged the same way) and
+``search.json`` (settings, counts, wall time).
 
 Run: ``python studies/period4/run.py --work period4_work --workers 2``
 """
@@ -42,6 +43,7 @@ import numpy as np
 import period4_points as pp
 
 from pdegran.core.io import csv_table, write_atomic
+from pdegran.scenes import get_scene, registered_scenes
 from pdegran.sweeps import Task, TaskStore, connect, drive, single
 
 HERE = Path(__file__).resolve().parent
@@ -131,6 +133,38 @@ def measure(args) -> list[dict]:
         row["record"] = store.read(row["key"])
     args.computed, args.tasks = computed, len(chains)
     return rows
+
+
+def scene_names() -> list[str]:
+    """The registered period-4 scenes (``f4-*``)."""
+    return sorted(name for name in registered_scenes() if name.startswith("f4-"))
+
+
+def measure_scenes(args) -> list[dict]:
+    """Every ``f4-*`` scene with noise seeds 0 to ``--scene-seeds`` - 1."""
+    store = TaskStore(args.work)
+    keys, chains = [], []
+    for name in scene_names():
+        scene = get_scene(name)
+        cycle = [[c.alpha, c.epsilon] for c in scene.conditions]
+        for seed in range(args.scene_seeds):
+            key = f"scene-{name}-" + pp.key(cycle, scene.size, scene.steps, seed)
+            chains.append(single(Task(key, pp.run_scene, (name, seed))))
+            keys.append(key)
+    with connect(workers=args.workers) as client:
+        args.computed += drive(chains, store, client)
+    return [store.read(key) for key in keys]
+
+
+def scene_table(records: list[dict]) -> bytes:
+    """``scenes.csv``: one row per scene and seed."""
+    header = ["scene", "seed", "category", "period", "signature", "kinds", "std"]
+    rows = [
+        [r["scene"], r["seed"], r["category"], r["period"], r["signature"],
+         "/".join(r["kinds"]), "/".join(f"{s:.3g}" for s in r["std"])]
+        for r in records
+    ]  # fmt: skip
+    return csv_table(header, rows)
 
 
 def table(rows: list[dict]) -> bytes:
@@ -270,6 +304,9 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--resume", action="store_true", help="continue --work")
     parser.add_argument("--examples", type=int, default=10, help="rows of states")
+    parser.add_argument(
+        "--scene-seeds", type=int, default=5, help="seeds of each f4-* scene (0: none)"
+    )
     args = parser.parse_args(argv)
     if args.steps < pp.WINDOW:
         parser.error(f"--steps must be at least {pp.WINDOW}")
@@ -286,6 +323,10 @@ def main(argv=None) -> dict:
     wall = time.perf_counter() - start
     counts = collections.Counter(row["record"]["category"] for row in rows)
     args.out.mkdir(parents=True, exist_ok=True)
+    if args.scene_seeds:
+        scenes = measure_scenes(args)
+        write_atomic(args.out / "scenes.csv", scene_table(scenes))
+    scenes_wall = time.perf_counter() - start - wall
     write_atomic(args.out / "points.csv", table(rows))
     note = (
         f"{args.size}^2 grid, {args.steps} collisions from noise (seed {args.seed}), "
@@ -302,6 +343,7 @@ def main(argv=None) -> dict:
         "computed": args.computed,
         "categories": dict(sorted(counts.items())),
         "wall_time_s": wall,
+        "scenes_wall_time_s": scenes_wall,
     }
     write_atomic(args.out / "search.json", json.dumps(summary, indent=1).encode())
     return summary
