@@ -136,6 +136,8 @@ STUDY_PAGES = {
     "results/stability_map": "stability_map",
     "results/float32_drift": "float32_drift",
     "results/oscillon_search": "oscillon_search",
+    "results/period4": "period4",
+    "results/kinks": "kinks",
 }
 
 

@@ -23,7 +23,11 @@ SPEED_LIMIT = 0.01
 """float: below this speed (cells per collision, 1 cell in 100) a front stays"""
 MEET = 12.8
 """float: fronts closer than a wavelength when lost have met"""
+JUMP = MEET / 2
+"""float: a front that moves farther between two records is not followed on (another
+front took its place)"""
 FATES = (
+    "no stripes",
     "stay",
     "drift",
     "annihilate (met)",
@@ -46,30 +50,36 @@ def scene_at(alpha: float, epsilon: float, seed: int, steps: int):
 
 def unwrap(series: list, start: tuple[float, float]) -> np.ndarray:
     """Positions of the two fronts over the records, each followed to its nearest
-    position at the next record across the periodic box (NaN once lost)."""
+    position at the next record across the periodic box (NaN from the first record
+    without two fronts, or where one moved farther than :data:`JUMP`)."""
     tracks = np.full((len(series), 2), np.nan)
     last = np.array(start, dtype=float)
     for n, positions in enumerate(series):
         if len(positions) != 2:
             break
         found = np.asarray(positions, dtype=float)
+        step = np.empty(2)
         for i in range(2):
             near = found + LENGTH * np.round((last[i] - found) / LENGTH)
-            last[i] = near[np.argmin(np.abs(near - last[i]))]
+            step[i] = near[np.argmin(np.abs(near - last[i]))] - last[i]
+        if n > 0 and np.abs(step).max() > JUMP:
+            break
+        last += step
         tracks[n] = last
     return tracks
 
 
 def fate(tracks: np.ndarray, data: dict, speed: float) -> str:
     """What the kinks did over the run (see :data:`FATES`): decayed where the
-    pattern's amplitude fell below half its first when they were lost."""
+    pattern's amplitude fell below half its first when they were lost, broke up
+    where other fronts took their place."""
     alive = ~np.isnan(tracks[:, 0])
     if alive.all():
         return "stay" if speed < SPEED_LIMIT else "drift"
     lost = int(np.argmin(alive))
     if data["amplitude"][lost] < data["amplitude"][0] / 2:
         return "decayed"
-    if data["count"][lost] > 2 or lost == 0:
+    if data["count"][lost] != 0 or lost == 0:
         return "broke up"
     gap = abs(tracks[lost - 1, 1] - tracks[lost - 1, 0])
     return (
@@ -90,9 +100,8 @@ def run_point(alpha: float, epsilon: float, seed: int, steps: int, every: int):
         every (int): Collisions between the tracker's looks
 
     Returns:
-        dict: ``{"record": ...}``: the tracker's series, the tracks, the speed of the
-        fronts (the median of their fitted speeds while both are found, cells per
-        collision), their lifetime and fate
+        dict: ``{"record": ...}``: the kinds of the first and the last state and the
+        tracker's series (see :func:`summarize` for what they did)
     """
     scene = scene_at(alpha, epsilon, seed, steps)
     state, eq = scene.create()
@@ -100,8 +109,34 @@ def run_point(alpha: float, epsilon: float, seed: int, steps: int, every: int):
     tracker = KinkTracker(interrupts=every)
     final = eq.solve(state, t_range=steps, tracker=[tracker])
     data = tracker.to_dict()
-    times = np.asarray(data["time"], dtype=float)
-    tracks = unwrap(data["positions"], (0.0, LENGTH / 2))
+    record = {
+        "alpha": alpha,
+        "epsilon": epsilon,
+        "seed": seed,
+        "steps": steps,
+        "start_kind": start_kind,
+        "final_kind": classify(final).kind,
+        "time": [float(t) for t in data["time"]],
+        "count": [int(c) for c in data["count"]],
+        "positions": [[float(x) for x in p] for p in data["positions"]],
+        "widths": [[float(w) for w in ws] for ws in data["widths"]],
+        "amplitude": [float(a) for a in data["amplitude"]],
+    }
+    return {"record": record}
+
+
+def summarize(record: dict) -> dict:
+    """The fronts' tracks, velocities, speed, lifetime and fate from a record.
+
+    Returns:
+        dict: the record with ``tracks``, ``velocities`` (a linear fit of each
+        front's position while both are followed, cells per collision; None with
+        fewer than three records), ``speed`` (the mean of their magnitudes),
+        ``lifetime`` (the time of the first record without them, None if they last)
+        ``fate`` and ``width`` (the mean of the first record's widths)
+    """
+    times = np.asarray(record["time"], dtype=float)
+    tracks = unwrap(record["positions"], (0.0, LENGTH / 2))
     alive = ~np.isnan(tracks[:, 0])
     lost = None if alive.all() else int(np.argmin(alive))
     n = len(times) if lost is None else lost
@@ -109,21 +144,16 @@ def run_point(alpha: float, epsilon: float, seed: int, steps: int, every: int):
     if n >= 3:
         velocities = [float(np.polyfit(times[:n], tracks[:n, i], 1)[0]) for i in (0, 1)]
     speed = float(np.mean(np.abs(velocities)))
-    record = {
-        "alpha": alpha,
-        "epsilon": epsilon,
-        "seed": seed,
-        "steps": steps,
+    if record["start_kind"] == "flat":
+        kinks = "no stripes"  # the plane wave decayed in the source: nothing to cut
+    else:
+        kinks = fate(tracks, record, speed if n >= 3 else np.inf)
+    widths = record["widths"][0] if record["count"][0] else []
+    return record | {
+        "tracks": tracks,
         "velocities": [None if np.isnan(v) else v for v in velocities],
         "speed": None if np.isnan(speed) else speed,
         "lifetime": None if lost is None else float(times[lost]),
-        "fate": fate(tracks, data, speed if n >= 3 else np.inf),
-        "start_kind": start_kind,
-        "final_kind": classify(final).kind,
-        "width": float(np.nanmean(data["widths"][0])) if data["count"][0] else None,
-        "amplitude": [float(a) for a in data["amplitude"]],
-        "time": times.tolist(),
-        "count": [int(c) for c in data["count"]],
-        "tracks": [[None if np.isnan(x) else float(x) for x in row] for row in tracks],
+        "fate": kinks,
+        "width": float(np.mean(widths)) if widths else None,
     }
-    return {"record": record}

@@ -10,8 +10,11 @@ position over the records in which both fronts are found. A point's *speed* is t
 mean of the two fronts' |velocity|; its *lifetime* the first record without two
 fronts; its *fate* one of: stay (both fronts to the end, speed below 0.01 cells per
 collision), drift (both to the end, faster), annihilate (met: the fronts were less
-than a wavelength apart when lost; in place: farther), broke up (more fronts), or
-decayed (the pattern's amplitude fell below half). Several noise seeds per point.
+than a wavelength apart when lost; in place: farther), broke up (other fronts took
+their place: more or fewer than two, or one that moved half a wavelength between
+records), decayed (the pattern's amplitude fell below half), or no stripes (the
+plane wave decayed while the source grew: nothing to cut). Two noise seeds per
+point.
 
 Every (alpha, eps, seed) is a task (``kink_points.py`` beside this script) run by
 :func:`pdegran.sweeps.drive` and kept in its :class:`~pdegran.sweeps.TaskStore` in
@@ -45,6 +48,7 @@ HERE = Path(__file__).resolve().parent
 COLUMNS = ["alpha", "epsilon", "seed", "fate", "speed", "velocity_0", "velocity_32"]
 COLUMNS += ["lifetime", "width", "start_kind", "final_kind"]
 MARKERS = {
+    "no stripes": ".",
     "stay": "o",
     "drift": ">",
     "annihilate (met)": "x",
@@ -67,7 +71,7 @@ def measure(args) -> list[dict]:
                 keys.append(key)
     with connect(workers=args.workers) as client:
         args.computed = drive(chains, store, client)
-    return [store.read(key) for key in keys]
+    return [kp.summarize(store.read(key)) for key in keys]
 
 
 def table(records: list[dict]) -> bytes:
@@ -130,7 +134,7 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument(
         "--epsilons", type=float, nargs="+", default=[-3, -2, -1, 0, 1, 2, 3]
     )
-    parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--seeds", type=int, default=2)
     parser.add_argument("--steps", type=int, default=300)
     parser.add_argument("--every", type=int, default=2)
     parser.add_argument("--workers", type=int, default=2)
@@ -151,11 +155,12 @@ def main(argv=None) -> dict:
     write_atomic(args.out / "kinks.csv", table(records))
     note = (
         f"kink scene at (alpha, eps): 64^2, {args.steps} collisions, {args.seeds} "
-        f"seeds per point, {wall / 60:.1f} min on {args.workers} workers"
+        "seeds per point"
     )
     plot(records, args.out / "kink_velocity.png", note)
     fates = collections.Counter(r["fate"] for r in records)
-    settings = {k: v for k, v in vars(args).items() if k != "computed"}
+    where = ("out", "work", "resume", "computed")  # not what was computed
+    settings = {k: v for k, v in vars(args).items() if k not in where}
     summary = {
         "settings": json.loads(json.dumps(settings, default=str)),
         "runs": len(records),

@@ -108,7 +108,7 @@ def character(signature: str) -> str:
         return "f/4"  # sign every second collision
     if signature == "++++":
         return "no sign change"
-    return "f/2, one collision held"  # a weak collision keeps the sign
+    return "held"  # one or two weak collisions of four keep the sign
 
 
 def measure(args) -> list[dict]:
@@ -229,7 +229,11 @@ def plot_map(rows: list[dict], path: Path, note: str) -> None:
         ax.axis("off")
     handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in COLORS.values()]
     labels = ["flat", "period 1", "period 2", "period 4", "other (its period, or none)"]
-    for mark, label in (("*", "f/4"), (".", "f/2"), ("x", "one collision held")):
+    for mark, label in (
+        ("*", "f/4"),
+        (".", "f/2"),
+        ("x", "some collisions keep the sign"),
+    ):
         handles.append(plt.Line2D([], [], marker=mark, ls="", color="k"))
         labels.append(f"period 4: {label}")
     fig.legend(handles, labels, loc="upper center", ncol=8, fontsize=8, frameon=False)
@@ -272,7 +276,7 @@ def plot_states(rows: list[dict], store: TaskStore, path: Path, limit: int) -> N
         states = store.read_array(row["key"])
         steps = record["steps"]
         for n, (ax, state) in enumerate(zip(line, states, strict=True)):
-            ax.imshow(state.T, origin="lower", cmap="gray")
+            ax.imshow(state.T, origin="lower", cmap="gray", interpolation="nearest")
             ax.set_xticks([])
             ax.set_yticks([])
             ax.set_title(f"t={steps - 3 + n}: {record['kinds'][n]}", fontsize=7)
@@ -295,9 +299,7 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument(
         "--epsilons", type=float, nargs="+", default=[-3, -2, -1, 0, 1, 2, 3]
     )
-    parser.add_argument(
-        "--strength-epsilons", type=float, nargs="+", default=[-3, 0, 3]
-    )
+    parser.add_argument("--strength-epsilons", type=float, nargs="+", default=[-3, 0])
     parser.add_argument("--size", type=int, default=64)
     parser.add_argument("--steps", type=int, default=360)
     parser.add_argument("--seed", type=int, default=0)
@@ -329,13 +331,14 @@ def main(argv=None) -> dict:
     scenes_wall = time.perf_counter() - start - wall
     write_atomic(args.out / "points.csv", table(rows))
     note = (
-        f"{args.size}^2 grid, {args.steps} collisions from noise (seed {args.seed}), "
-        f"{args.tasks} runs, {wall / 60:.1f} min on {args.workers} workers"
+        f"{args.size}^2 grid, from noise (seed {args.seed}), "
+        f"{args.tasks} runs of {args.steps} collisions"
     )
     plot_map(rows, args.out / "period_map.png", note)
     plot_states(rows, TaskStore(args.work), args.out / "period4_states.png",
                 args.examples)  # fmt: skip
-    settings = {k: v for k, v in vars(args).items() if k not in ("computed", "tasks")}
+    where = ("out", "work", "resume", "computed", "tasks")  # not what was computed
+    settings = {k: v for k, v in vars(args).items() if k not in where}
     summary = {
         "settings": json.loads(json.dumps(settings, default=str)),
         "points": len(rows),

@@ -19,6 +19,7 @@ def test_tracks_fates_and_scene(study_python):
     condition grows its stripes there too."""
     code = """
     import numpy as np
+    import pytest
 
     import kink_points as kp
 
@@ -28,17 +29,28 @@ def test_tracks_fates_and_scene(study_python):
     assert np.isnan(tracks[3]).all()
     data = {"count": [2, 2, 2, 0], "amplitude": [2.0, 2.0, 2.0, 2.0]}
     assert kp.fate(tracks, data, 0.1) == "annihilate (in place)"
-    meeting = kp.unwrap([[10.0, 32.0], [20.0, 25.0], []], (0.0, 32.0))
-    assert kp.fate(meeting, data | {"count": [2, 2, 0]}, 1.0) == "annihilate (met)"
-    assert kp.fate(meeting, {"count": [2, 2, 4], "amplitude": [2] * 3}, 1) == (
-        "broke up"
-    )
-    assert kp.fate(meeting, {"count": [2, 2, 0], "amplitude": [2, 2, 0.5]}, 1) == (
-        "decayed"
-    )
+    meeting = kp.unwrap([[4.0, 32.0], [10.0, 27.0], [16.0, 22.0], []], (0.0, 32.0))
+    assert kp.fate(meeting, data, 1.0) == "annihilate (met)"
+    assert kp.fate(meeting, data | {"count": [2, 2, 2, 4]}, 1) == "broke up"
+    decaying = data | {"amplitude": [2, 2, 2, 0.5]}
+    assert kp.fate(meeting, decaying, 1) == "decayed"
     still = kp.unwrap([[0.0, 32.0]] * 3, (0.0, 32.0))
     assert kp.fate(still, data, 0.001) == "stay"
     assert kp.fate(still, data, 0.1) == "drift"
+    jumped = kp.unwrap([[0.0, 32.0], [0.5, 32.0], [0.5, 45.0]], (0.0, 32.0))
+    assert np.isnan(jumped[2]).all()  # another front, not the one at 32
+    assert kp.fate(jumped, {"count": [2] * 3, "amplitude": [2] * 3}, 0) == "broke up"
+
+    record = {"time": [0.0, 2.0, 4.0, 6.0], "count": [2, 2, 2, 0],
+              "positions": [[0.0, 32.0], [63.8, 32.2], [63.6, 32.4], []],
+              "widths": [[8.0, 9.0]] + [[8.0, 8.0]] * 2 + [[]],
+              "amplitude": [2.0] * 4, "start_kind": "stripes"}  # fmt: skip
+    summary = kp.summarize(record)
+    np.testing.assert_allclose(summary["velocities"], [-0.1, 0.1])
+    assert summary["speed"] == pytest.approx(0.1)
+    assert (summary["lifetime"], summary["width"]) == (6.0, 8.5)
+    assert summary["fate"] == "annihilate (in place)"
+    assert kp.summarize(record | {"start_kind": "flat"})["fate"] == "no stripes"
 
     scene = kp.scene_at(5.0, -1.0, 3, 40)
     assert [(c.alpha, c.epsilon) for c in scene.conditions] == [(5.0, -1.0)]

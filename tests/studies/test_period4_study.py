@@ -24,12 +24,12 @@ def test_cycles_signatures_and_categories(study_python):
     args = run.parse_args(["--points", "2", "--epsilons", "-1", "0", "2",
                            "--work", "/nonexistent"])
     panels = {(p["family"], p["cycle"], p["epsilon"]): p for p in run.panels(args)}
-    assert len(panels) == 1 + 4 + 4 * 3
+    assert len(panels) == 1 + 4 + 4 * 2  # strength at eps -3 and 0
     assert panels["mobility", "AB", None]["y"] == [-1, 2]  # eps = 0 is one condition
     mobility = panels["mobility", "AABB", None]
     assert run.conditions(mobility, 5, 2) == [[5, 2], [5, 2], [5, -2], [5, -2]]
-    strength = panels["strength", "AAB", 3]
-    assert run.conditions(strength, 0.5, 20) == [[0.5, 3], [0.5, 3], [20, 3]]
+    strength = panels["strength", "AAB", -3]
+    assert run.conditions(strength, 0.5, 20) == [[0.5, -3], [0.5, -3], [20, -3]]
     assert run.conditions(panels["single", "A", None], 12, -1) == [[12, -1]]
 
     rng = np.random.default_rng(1)
@@ -38,7 +38,7 @@ def test_cycles_signatures_and_categories(study_python):
     assert pp.signature([s, 0.5 * s, -s, -2 * s]) == "++--"
     assert run.character("+-+-") == "f/2"
     assert run.character("+--+") == "f/4"
-    assert run.character("++-+") == "f/2, one collision held"
+    assert run.character("+---") == "held"  # two weak collisions of AABB
     base = {"flat": False, "period": 4}
     assert pp.category(base) == "4"
     assert pp.category(base | {"period": 6}) == "other"
