@@ -33,7 +33,7 @@ FATES = (
     "annihilate (met)",
     "annihilate (in place)",
     "broke up",
-    "decayed",
+    "faded",
 )
 """tuple: what the two kinks do"""
 
@@ -70,23 +70,30 @@ def unwrap(series: list, start: tuple[float, float]) -> np.ndarray:
 
 
 def fate(tracks: np.ndarray, data: dict, speed: float) -> str:
-    """What the kinks did over the run (see :data:`FATES`): decayed where the
-    pattern's amplitude fell below half its first when they were lost, broke up
-    where other fronts took their place."""
+    """What the kinks did over the run (see :data:`FATES`).
+
+    Faded: the pattern's amplitude at the end is below half its first (it decayed,
+    or changed: squares, bent stripes). Met: the
+    fronts were less than a wavelength apart when lost. Broke up: other fronts took
+    their place (the pattern's amplitude still above half its first). Annihilated in
+    place: otherwise (no fronts, or the demodulation's amplitude dipped while the
+    domains' stripes reconnected).
+    """
     alive = ~np.isnan(tracks[:, 0])
     if alive.all():
         return "stay" if speed < SPEED_LIMIT else "drift"
+    first = data["amplitude"][0]
+    if data["amplitude"][-1] < first / 2:
+        return "faded"
     lost = int(np.argmin(alive))
-    if data["amplitude"][lost] < data["amplitude"][0] / 2:
-        return "decayed"
-    if data["count"][lost] != 0 or lost == 0:
+    if lost == 0:
         return "broke up"
     gap = abs(tracks[lost - 1, 1] - tracks[lost - 1, 0])
-    return (
-        "annihilate (met)"
-        if min(gap, LENGTH - gap) < MEET
-        else ("annihilate (in place)")
-    )
+    if min(gap, LENGTH - gap) < MEET:
+        return "annihilate (met)"
+    if data["count"][lost] != 0 and data["amplitude"][lost] >= first / 2:
+        return "broke up"
+    return "annihilate (in place)"
 
 
 def run_point(alpha: float, epsilon: float, seed: int, steps: int, every: int):
@@ -137,6 +144,10 @@ def summarize(record: dict) -> dict:
     """
     times = np.asarray(record["time"], dtype=float)
     tracks = unwrap(record["positions"], (0.0, LENGTH / 2))
+    amplitude = np.asarray(record["amplitude"])
+    faded = np.flatnonzero(amplitude < amplitude[0] / 2)
+    if faded.size:  # fronts found then belong to another carrier: not followed on
+        tracks[faded[0] :] = np.nan
     alive = ~np.isnan(tracks[:, 0])
     lost = None if alive.all() else int(np.argmin(alive))
     n = len(times) if lost is None else lost

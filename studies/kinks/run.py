@@ -12,7 +12,8 @@ fronts; its *fate* one of: stay (both fronts to the end, speed below 0.01 cells 
 collision), drift (both to the end, faster), annihilate (met: the fronts were less
 than a wavelength apart when lost; in place: farther), broke up (other fronts took
 their place: more or fewer than two, or one that moved half a wavelength between
-records), decayed (the pattern's amplitude fell below half), or no stripes (the
+records), faded (the demodulated amplitude ended below half its first: the
+pattern decayed or changed, into squares or bent stripes), or no stripes (the
 plane wave decayed while the source grew: nothing to cut). Two noise seeds per
 point.
 
@@ -48,13 +49,12 @@ HERE = Path(__file__).resolve().parent
 COLUMNS = ["alpha", "epsilon", "seed", "fate", "speed", "velocity_0", "velocity_32"]
 COLUMNS += ["lifetime", "width", "start_kind", "final_kind"]
 MARKERS = {
-    "no stripes": ".",
     "stay": "o",
     "drift": ">",
     "annihilate (met)": "x",
     "annihilate (in place)": "s",
     "broke up": "*",
-    "decayed": "v",
+    "faded": "v",
 }
 
 
@@ -85,38 +85,47 @@ def table(records: list[dict]) -> bytes:
     return csv_table(COLUMNS, rows)
 
 
+def lifetime(record: dict) -> float:
+    """The kinks' lifetime, the run's length where they last (at least 1 for the
+    logarithmic axis: lost at the first record)."""
+    life = record["steps"] if record["lifetime"] is None else record["lifetime"]
+    return max(life, 1.0)
+
+
 def plot(records: list[dict], path: Path, note: str) -> None:
-    """Speed and lifetime of the kinks against alpha, one line per eps."""
+    """Speed and lifetime of the kinks against alpha, one line per eps (the medians
+    over the seeds of the points that start from stripe domains)."""
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
     epsilons = sorted({r["epsilon"] for r in records})
     colors = plt.cm.coolwarm(np.linspace(0, 1, len(epsilons)))
     steps = max(r["steps"] for r in records)
     for eps, color in zip(epsilons, colors, strict=True):
-        mine = [r for r in records if r["epsilon"] == eps]
-        alphas = sorted({r["alpha"] for r in mine})
-        speeds, lives = [], []
-        for alpha in alphas:
-            here = [r for r in mine if r["alpha"] == alpha]
-            speed = [r["speed"] for r in here if r["speed"] is not None]
-            speeds.append(np.median(speed) if speed else np.nan)
-            lives.append(np.median([r["lifetime"] or steps for r in here]))
-            for r in here:
-                jitter = alpha * (1 + 0.03 * (r["seed"] - 1))
-                mark = MARKERS[r["fate"]]
-                if r["speed"] is not None:
-                    left.plot(jitter, max(r["speed"], 1e-4), mark, color=color, ms=5)
-                right.plot(jitter, r["lifetime"] or steps, mark, color=color, ms=5)
+        mine = [r for r in records if r["epsilon"] == eps and r["fate"] != "no stripes"]
+        for r in mine:
+            jitter = r["alpha"] * (1 + 0.03 * (r["seed"] - 0.5))
+            mark = MARKERS[r["fate"]]
+            if r["speed"] is not None:
+                left.plot(jitter, max(r["speed"], 1e-4), mark, color=color, ms=5)
+            right.plot(jitter, lifetime(r), mark, color=color, ms=5)
+        striped = [r for r in mine if r["start_kind"] == "stripes"]
+        alphas = sorted({r["alpha"] for r in striped})
+        here = [[r for r in striped if r["alpha"] == a] for a in alphas]
+        speeds = [np.median([r["speed"] or 0 for r in rs]) for rs in here]
         left.plot(alphas, np.maximum(speeds, 1e-4), "-", color=color,
                   label=f"eps {eps:+g}")  # fmt: skip
-        right.plot(alphas, lives, "-", color=color)
+        right.plot(alphas, [np.median([lifetime(r) for r in rs]) for rs in here], "-",
+                   color=color)  # fmt: skip
     left.axhline(kp.SPEED_LIMIT, color="gray", ls=":", lw=1)
-    left.set(xscale="log", yscale="log", xlabel="alpha")
-    left.set_ylabel("speed of the fronts (cells per collision)")
-    right.set(xscale="log", yscale="log", xlabel="alpha")
+    for ax in (left, right):
+        ax.set(xscale="log", yscale="log", xlabel="alpha")
+        ticks = sorted({r["alpha"] for r in records})
+        ax.set_xticks(ticks, [f"{a:g}" for a in ticks])
+        ax.xaxis.set_minor_formatter(mpl.ticker.NullFormatter())
+    left.set_ylabel("speed of the fronts (cells per collision; 1e-4: below)")
     right.set_ylabel(f"lifetime of the kinks (collisions; {steps}: to the end)")
     left.legend(fontsize=7, ncol=2)
     handles = [plt.Line2D([], [], marker=m, ls="", color="k") for m in MARKERS.values()]
-    right.legend(handles, list(MARKERS), fontsize=7)
+    right.legend(handles, list(MARKERS), fontsize=7, loc="lower left")
     fig.suptitle(note, fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=90)

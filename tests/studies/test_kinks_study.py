@@ -31,9 +31,12 @@ def test_tracks_fates_and_scene(study_python):
     assert kp.fate(tracks, data, 0.1) == "annihilate (in place)"
     meeting = kp.unwrap([[4.0, 32.0], [10.0, 27.0], [16.0, 22.0], []], (0.0, 32.0))
     assert kp.fate(meeting, data, 1.0) == "annihilate (met)"
-    assert kp.fate(meeting, data | {"count": [2, 2, 2, 4]}, 1) == "broke up"
+    assert kp.fate(tracks, data | {"count": [2, 2, 2, 4]}, 1) == "broke up"
     decaying = data | {"amplitude": [2, 2, 2, 0.5]}
-    assert kp.fate(meeting, decaying, 1) == "decayed"
+    assert kp.fate(meeting, decaying, 1) == "faded"
+    dipped = {"count": [2, 2, 2, 2, 0], "amplitude": [2, 2, 2, 0.1, 2]}
+    assert kp.fate(tracks, dipped, 1) == "annihilate (in place)"
+    assert kp.fate(tracks, dipped | {"amplitude": [2] * 5}, 1) == "broke up"
     still = kp.unwrap([[0.0, 32.0]] * 3, (0.0, 32.0))
     assert kp.fate(still, data, 0.001) == "stay"
     assert kp.fate(still, data, 0.1) == "drift"
