@@ -367,8 +367,10 @@ register_scene(
             "two domains of straight f/2 stripes (alpha 8, eps +1) in opposite phase, "
             "with the stripes running across two straight fronts (in the middle and "
             "at the edge of the periodic box), followed by the kink tracker; the "
-            "fronts stay where they start for 100 collisions and are gone by 300 "
-            "(at eps +3 they drift and annihilate within 100); 64^2, five wavelengths"
+            "fronts stay where they start (1e-4 cells per collision) and annihilate "
+            "in place after 126 to 130 collisions, the stripes reconnecting across "
+            "them (seeds 0 and 1; at eps +3 within 12, studies/kinks); 64^2, five "
+            "wavelengths"
         ),
         conditions=(Condition(alpha=8, epsilon=1),),
         steps=100,

@@ -111,6 +111,11 @@ def character(signature: str) -> str:
     return "held"  # one or two weak collisions of four keep the sign
 
 
+def unusual(record: dict) -> bool:
+    """Whether a point's last states are kept: period 4 or other (for the figure)."""
+    return record["category"] in ("4", "other")
+
+
 def measure(args) -> list[dict]:
     """Every point of every panel: a task each, kept in the store ``--work``."""
     store = TaskStore(args.work)
@@ -123,8 +128,9 @@ def measure(args) -> list[dict]:
                 fn_args = (cycle, args.size, args.steps, args.seed)
                 if key not in seen:
                     seen.add(key)
-                    keep = lambda record: record["category"] in ("4", "other")  # noqa: E731
-                    task = Task(key, pp.run_point, fn_args, array="states", keep=keep)
+                    task = Task(
+                        key, pp.run_point, fn_args, array="states", keep=unusual
+                    )
                     chains.append(single(task))
                 rows.append({"panel": panel, "x": x, "y": y, "key": key})
     with connect(workers=args.workers) as client:
