@@ -137,6 +137,8 @@ STUDY_PAGES = {
     "results/float32_drift": "float32_drift",
     "results/oscillon_search": "oscillon_search",
     "results/walls": "walls",
+    "results/period4": "period4",
+    "results/kinks": "kinks",
 }
 
 

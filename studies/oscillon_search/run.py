@@ -213,6 +213,7 @@ def band_spec(name: str, epsilons, args) -> SweepSpec:
         alphas=tuple(alphas),
         steps=args.band_steps,
         size=args.size,
+        refine=False,  # the stored bands are dense scans, as every point resumes
         **family_model(name),
     )
 

@@ -214,6 +214,7 @@ def onset_spec(size: int, disc: str) -> SweepSpec:
         diffusion=DIFFUSION,
         c=C,
         conditions=({"disc": disc},),
+        refine=False,  # single points: the settings the stored tasks were keyed by
     )
 
 

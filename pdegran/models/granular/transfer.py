@@ -16,10 +16,10 @@ from ...core.validation import (
     check_density,
     check_dtype,
     check_finite_number,
-    check_slope_range,
     check_mask,
     check_outside_empty,
     check_periodic,
+    check_slope_range,
 )
 from ._transfer_kernel import transfer_kernel
 from .condition import Condition
