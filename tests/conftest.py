@@ -69,6 +69,24 @@ def rng() -> np.random.Generator:
     return np.random.default_rng(0)
 
 
+def damage_file(path, rng: np.random.Generator, how: str) -> None:
+    """Cut `path` at a random byte offset ("cut"), or flip bits of one random byte
+    ("flip"), as a crash of the machine may leave a file."""
+    content = bytearray(path.read_bytes())
+    offset = int(rng.integers(len(content)))
+    if how == "cut":
+        del content[offset:]
+    else:
+        content[offset] ^= int(rng.integers(1, 256))
+    path.write_bytes(bytes(content))
+
+
+@pytest.fixture
+def damage():
+    """:func:`damage_file`, for the tests of damaged files."""
+    return damage_file
+
+
 @pytest.fixture
 def two_threads() -> int:
     """Two numba threads: skips where numba has one, fails where they are required."""

@@ -39,17 +39,6 @@ sys.exit(main(sys.argv[2:]))
 """
 
 
-def damage(path, rng: np.random.Generator, how: str) -> None:
-    """Cut `path` at a random byte offset, or flip the bits of one random byte."""
-    content = bytearray(path.read_bytes())
-    offset = int(rng.integers(len(content)))
-    if how == "cut":
-        del content[offset:]
-    else:
-        content[offset] ^= int(rng.integers(1, 256))
-    path.write_bytes(bytes(content))
-
-
 def frames(out) -> tuple[np.ndarray, np.ndarray, dict]:
     """The stored frames and times, and the summary without its run time."""
     with pde.FileStorage(out / "trajectory.h5", write_mode="read_only") as stored:
@@ -118,7 +107,7 @@ def assert_unbroken(out, unbroken) -> None:
 @pytest.mark.parametrize("seed", range(3))
 @pytest.mark.parametrize("how", ["cut", "flip"])
 def test_a_damaged_last_checkpoint_falls_back_to_the_one_before(
-    killed, unbroken, tmp_path, capsys, caplog, how, seed
+    damage, killed, unbroken, tmp_path, capsys, caplog, how, seed
 ):
     """state.npz cut or flipped: the run resumes from previous.npz and ends as the
     unbroken run."""
@@ -133,7 +122,7 @@ def test_a_damaged_last_checkpoint_falls_back_to_the_one_before(
 
 
 @pytest.mark.slow
-def test_both_checkpoints_damaged_is_refused(killed, tmp_path, capsys, rng):
+def test_both_checkpoints_damaged_is_refused(damage, killed, tmp_path, capsys, rng):
     """state.npz and previous.npz damaged: refused with one line naming them."""
     out = tmp_path / "hex"
     shutil.copytree(killed, out)
@@ -148,7 +137,9 @@ def test_both_checkpoints_damaged_is_refused(killed, tmp_path, capsys, rng):
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", range(4))
 @pytest.mark.parametrize("how", ["cut", "flip"])
-def test_a_damaged_trajectory_is_found(killed, unbroken, tmp_path, capsys, how, seed):
+def test_a_damaged_trajectory_is_found(
+    damage, killed, unbroken, tmp_path, capsys, how, seed
+):
     """trajectory.h5 cut or flipped at a random offset: refused with one line naming
     it, or (where the damage hit bytes that hold no frame, or frames after the
     checkpoint before) resumed to the unbroken run's results."""
@@ -166,7 +157,7 @@ def test_a_damaged_trajectory_is_found(killed, unbroken, tmp_path, capsys, how, 
 @pytest.mark.slow
 @pytest.mark.parametrize("how", ["cut", "flip"])
 def test_damaged_saved_frames_are_found(
-    killed_movie, unbroken, tmp_path, capsys, caplog, how, rng
+    damage, killed_movie, unbroken, tmp_path, capsys, caplog, how, rng
 ):
     """A file of saved frames cut or flipped: the checkpoint that needs it is not
     taken; resumed from one that does not, or refused naming the file."""
@@ -192,7 +183,7 @@ def _saved_at(path) -> float:
 
 
 @pytest.mark.slow
-def test_a_damaged_summary_is_named(unbroken, tmp_path, capsys, rng):
+def test_a_damaged_summary_is_named(damage, unbroken, tmp_path, capsys, rng):
     """A finished run whose summary.json is cut: --resume refuses, naming it."""
     out = tmp_path / "hex"
     assert main([*ARGV, "--out", str(out)]) == 0

@@ -276,18 +276,7 @@ def test_a_second_sweep_writer_is_refused_and_a_killed_ones_lock_is_taken_over(
     assert json.loads((out / "sweep.json").read_text())["sweep"]["alphas"][-1] == 10
 
 
-def damage(path: Path, rng: np.random.Generator, how: str) -> None:
-    """Cut `path` at a random byte offset, or flip the bits of one random byte."""
-    content = bytearray(path.read_bytes())
-    offset = int(rng.integers(len(content)))
-    if how == "cut":
-        del content[offset:]
-    else:
-        content[offset] ^= int(rng.integers(1, 256))
-    path.write_bytes(bytes(content))
-
-
-def test_task_store_finds_any_cut_or_flipped_byte(tmp_path, rng):
+def test_task_store_finds_any_cut_or_flipped_byte(damage, tmp_path, rng):
     """A record or array cut at any offset or with any byte flipped is damaged: the
     task counts as not finished (it runs again); never an exception, never other
     values (a flip that turns JSON's white space into other white space leaves the
@@ -319,7 +308,7 @@ def test_task_store_finds_any_cut_or_flipped_byte(tmp_path, rng):
 
 @pytest.mark.slow
 def test_damaged_points_are_computed_again_on_resume(
-    undisturbed_sweep, undisturbed, dask_client, tmp_path, rng, capsys
+    damage, undisturbed_sweep, undisturbed, dask_client, tmp_path, rng, capsys
 ):
     """Records and states of a finished sweep cut or flipped at random offsets:
     --resume computes those points again (their neighbours are kept) and ends with
