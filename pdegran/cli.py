@@ -154,6 +154,12 @@ def make_parser() -> argparse.ArgumentParser:
     run.add_argument("--seed", type=_seed, help="seed of the initial noise")
     run.add_argument("--out", default=None, help="output directory (default: SCENE)")
     run.add_argument("--movie", action="store_true", help="also write movie.mp4")
+    run.add_argument(
+        "--write-every-frame",
+        action="store_true",
+        help="write each stored frame and checkpoint when it comes (by default "
+        "writes wait so that each kind takes at most a tenth of the run's time)",
+    )
     _add_shared_options(
         run,
         resume="continue the run in --out from its last checkpoint (same settings)",
@@ -173,6 +179,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _sweep(parser, args)
 
     from .runs import run_scene
+    from .runs.runner import WRITE_SHARE
 
     overrides = dict(args.set)
     for key in ("steps", "size", "seed"):
@@ -187,6 +194,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             progress=not args.no_progress,
             resume=args.resume,
             overwrite=args.overwrite,
+            write_share=None if args.write_every_frame else WRITE_SHARE,
         )
     except (ValueError, RuntimeError) as err:
         parser.exit(2, f"pdegran: error: {err}\n")
@@ -224,7 +232,10 @@ The defaults are the paper's Fig. 4 at 128^2: seven epsilon values from -3 to 3,
 from 0.1 to 12 in steps of 0.1, at most 300 collisions per point, R = 6, D t_d = 3.65,
 c = 0.7. For each epsilon the up ramp starts each alpha from fresh noise until a
 pattern forms, then carries it on; the down ramp carries the top pattern down until it
-is flat. Negative ranges need '=': --eps=-3:3:7.
+is flat. By default (--refine) the onset from noise is found by a coarse scan and a
+bisection on the alpha grid, assuming the state from noise is flat below it: the flat
+points in between are not run (fewer rows in points.csv), every other point is the
+dense scan's; --no-refine runs every point. Negative ranges need '=': --eps=-3:3:7.
 
 parameters (--set KEY=VALUE, repeatable):
   radius=6 diffusion=3.65 c=0.7 spacing=1 mean=10 noise=0.001 settle_rtol=0.001
@@ -317,6 +328,13 @@ def _add_sweep_parser(sub) -> None:
     sweep.add_argument(
         "--seed", type=_seed, default=0, help="seed of the sweep (default: 0)"
     )
+    sweep.add_argument(
+        "--refine",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="find each onset from noise by a coarse scan and bisection instead of "
+        "running every flat point (default); --no-refine: the dense scan",
+    )
     _add_shared_options(
         sweep,
         resume="continue the sweep in --out",
@@ -338,6 +356,7 @@ def _sweep_spec(args):
         steps=args.steps,
         size=args.size,
         seed=args.seed,
+        refine=args.refine,
         **settings,
     )
 
@@ -348,6 +367,7 @@ SWEEP_OPTIONS = {
     "steps": "--steps",
     "size": "--size",
     "seed": "--seed",
+    "refine": "--refine",
 }
 """dict: the :class:`~pdegran.sweeps.SweepSpec` fields that options of their own set"""
 
@@ -409,22 +429,28 @@ def _sweep(parser: argparse.ArgumentParser, args) -> int:
 def console() -> NoReturn:
     """The ``pdegran`` command: :func:`main`, then exit with its status.
 
-    After a failed write the process ends without Python's shutdown: HDF5 (1.14)
-    crashes while it closes its files at exit after a write that failed, which would
-    turn the status into a segmentation fault. Every file that matters was closed or
-    renamed before.
+    After a failed write the process ends without Python's shutdown, before the
+    error's traceback is freed: HDF5 (1.14) crashes when it frees a file whose write
+    failed (with the traceback that holds it, or at exit), which would turn the
+    status into a segmentation fault. Every file that matters was closed or renamed
+    before.
     """
     try:
         status = main()
     except SystemExit as stop:
         if stop.code != WRITE_FAILED:
             raise
-        status = WRITE_FAILED
+        _exit_at_once(WRITE_FAILED)  # here: leaving the block frees the traceback
     if status == WRITE_FAILED:
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(status)
+        _exit_at_once(status)
     sys.exit(status)
+
+
+def _exit_at_once(status: int) -> NoReturn:
+    """End the process without freeing anything (see :func:`console`)."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
 
 
 if __name__ == "__main__":

@@ -38,6 +38,7 @@ from pde.trackers.base import TrackerBase
 from pde.trackers.interrupts import InterruptsBase
 from pde.trackers.trackers import ConsistencyTracker, PrintTracker, ProgressTracker
 
+from ..core.budget import WriteBudget
 from ..core.io import DamagedFileError, read_npz, write_npz
 from ..core.storage import DurableFileStorage
 
@@ -168,6 +169,7 @@ class CheckpointTracker(TrackerBase):
         trackers: Sequence[TrackerDataType] = (),
         *,
         interrupts: InterruptData = 100,
+        max_overhead: float | None = None,
     ):
         """
         Args:
@@ -175,8 +177,14 @@ class CheckpointTracker(TrackerBase):
             trackers (sequence): Trackers (or their names) whose progress is saved;
                 their interrupts are wrapped in :class:`RecordedInterrupts`
             interrupts: When to save, as for py-pde's trackers
+            max_overhead (float): Largest share of the run's time spent saving, in
+                (0, 1]: an interrupt that comes too soon after the last save is
+                passed over (:class:`~pdegran.core.budget.WriteBudget`); None saves
+                at every interrupt. Which interrupts saved does not change a resumed
+                run's results, only how much of it is computed again.
         """
         super().__init__(interrupts=interrupts)
+        self._budget = WriteBudget(max_overhead)
         self.folder = Path(folder)
         self.saved_trackers = [TrackerBase.from_data(t) for t in trackers]
         """list: the trackers whose progress is saved"""
@@ -319,7 +327,9 @@ class CheckpointTracker(TrackerBase):
             self._restore(self._pending)
             self._pending = None  # the checkpoint holds this very moment
             return
-        self._write(field, t)
+        if self._budget.due():
+            with self._budget.spending():
+                self._write(field, t)
 
     def _restore(self, saved: Checkpoint) -> None:
         """Put back the solver's counters and the trackers' progress."""
@@ -355,6 +365,7 @@ class CheckpointTracker(TrackerBase):
         storages = {}
         for key, storage in self._storages():
             if isinstance(storage, DurableFileStorage):
+                storage.commit()  # the length recorded must be in the file
                 length = len(storage)
                 storages[key] = {"length": length, "sha256": storage.digest(length)}
             else:

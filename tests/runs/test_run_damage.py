@@ -17,7 +17,7 @@ import pytest
 from pdegran.cli import main
 
 ARGV = ["run", "hexagons", "--steps", "40", "--size", "32", "--set", "radius=3"]
-ARGV += ["--no-progress"]
+ARGV += ["--no-progress", "--write-every-frame"]  # kills come at chosen writes
 
 KILLER = """
 import os, signal, sys
@@ -45,6 +45,7 @@ def frames(out) -> tuple[np.ndarray, np.ndarray, dict]:
         times, data = np.array(stored.times), np.array(stored.data)
     summary = json.loads((out / "summary.json").read_text())
     summary.pop("runtime_s")
+    summary.pop("profiler")
     return times, data, summary
 
 
