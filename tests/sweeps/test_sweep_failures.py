@@ -209,12 +209,12 @@ def test_an_unreachable_scheduler_is_one_line(tmp_path, capsys, monkeypatch):
 
 @pytest.mark.slow
 def test_a_full_disk_stops_the_sweep_and_resume_finishes_it(
-    dask_client, undisturbed, tmp_path
+    dask_client, undisturbed_sweep, undisturbed, tmp_path
 ):
     """Under a file-size limit smaller than a point's state the sweep stops at the
-    first state it keeps: one line naming the file and the cause, exit status 74, the
-    records written before are whole; --resume without the limit ends as the
-    undisturbed sweep."""
+    first state it keeps: one line naming the file and the cause, exit status 74; the
+    files written before (settings, records) are whole; --resume without the limit
+    ends as the undisturbed sweep."""
     limit = 3000  # a record fits, a 24^2 state (4.7 kB) does not
 
     def set_limit():
@@ -229,9 +229,9 @@ def test_a_full_disk_stops_the_sweep_and_resume_finishes_it(
     assert "File too large" in stderr
     assert f"cannot write {out / 'points'}" in stderr
     assert ".npy" in stderr
-    kept = sorted((out / "points").glob("*.json"))
-    assert kept
-    for path in kept:  # whole, and the same as the undisturbed sweep's
+    settings = (undisturbed_sweep / "sweep.json").read_bytes()
+    assert (out / "sweep.json").read_bytes() == settings  # written before: whole
+    for path in (out / "points").glob("*.json"):  # whole, as the undisturbed ones
         assert path.read_bytes() == undisturbed[path.name]
     assert not list((out / "points").glob("*.npy"))
     assert not (out / "points.csv").exists()
