@@ -306,14 +306,18 @@ class SweepSpec:
 
     # --- files -----------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
-        """The settings as JSON-native values; a dense scan leaves ``refine`` out, so
-        that its ``sweep.json`` is the one pdegran 0.2 wrote."""
+        """The settings as JSON-native values; a dense scan leaves ``refine`` out, and
+        a periodic grid without a container ``walls`` and ``container``, so that its
+        ``sweep.json`` is the one pdegran 0.2 wrote."""
         values = dataclasses.asdict(self)
         values["epsilons"] = list(self.epsilons)
         values["alphas"] = list(self.alphas)
         values["conditions"] = [dict(t) for t in self.conditions]
-        if not self.refine:
-            del values["refine"]
+        for name, value_of_0_2 in (("refine", False), ("walls", "periodic")):
+            if values[name] == value_of_0_2:
+                del values[name]
+        if self.container is None:
+            del values["container"]
         return values
 
     @classmethod

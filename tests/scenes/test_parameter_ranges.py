@@ -15,7 +15,7 @@ from pdegran.scenes import get_scene
 PAGE = Path(__file__).parents[2] / "docs" / "guide" / "robustness.md"
 SCENES = ["squares", "ccm-stripes", "ta-squares"]
 """list: a scene of each model"""
-NAMED = {"disc", "dtype", "diffusion_method"}
+NAMED = {"disc", "dtype", "diffusion_method", "walls", "container"}
 """set: parameters that take names (listed below the table)"""
 
 
