@@ -232,6 +232,11 @@ parameters (--set KEY=VALUE, repeatable):
                             (conditions.N.KEY fixes KEY of condition N; alpha and
                             epsilon not fixed are the point's)
 
+--realizations N runs every ramp for N noise realizations (realization 0 is the
+sweep of one); ensemble.csv then holds each kind's probability per point with its 95%
+Wilson interval, and transitions.csv the alpha where each transition's probability
+crosses one half.
+
 output (in --out): sweep.json, points.csv, transitions.csv, phase_diagram.png and
 points/ (one record per point, the states carried on). An interrupted sweep continues
 with --resume; a directory holding another sweep is refused unless --overwrite.
@@ -315,6 +320,14 @@ def _add_sweep_parser(sub) -> None:
         "--seed", type=_seed, default=0, help="seed of the sweep (default: 0)"
     )
     sweep.add_argument(
+        "--realizations",
+        type=_positive_int,
+        default=1,
+        metavar="N",
+        help="independent noise realizations, each with its own ramps; N > 1 adds "
+        "ensemble.csv (default: 1)",
+    )
+    sweep.add_argument(
         "--refine",
         action=argparse.BooleanOptionalAction,
         default=True,
@@ -342,6 +355,7 @@ def _sweep_spec(args):
         steps=args.steps,
         size=args.size,
         seed=args.seed,
+        realizations=args.realizations,
         refine=args.refine,
         **settings,
     )
@@ -353,6 +367,7 @@ SWEEP_OPTIONS = {
     "steps": "--steps",
     "size": "--size",
     "seed": "--seed",
+    "realizations": "--realizations",
     "refine": "--refine",
 }
 """dict: the :class:`~pdegran.sweeps.SweepSpec` fields that options of their own set"""
@@ -387,18 +402,32 @@ def _sweep(parser: argparse.ArgumentParser, args) -> int:
         progress=not args.no_progress,
     )
     for t in result.transitions:
-        if t.alpha_low is None:
-            where = f"below alpha {t.alpha_high:g} (not within the range)"
-        elif t.alpha_high is None:
-            where = f"above alpha {t.alpha_low:g} (not within the range)"
-        else:
-            where = f"between alpha {t.alpha_low:g} and {t.alpha_high:g}"
-        print(f"eps {t.epsilon:g}: {t.transition} {where}")
+        print(f"eps {t.epsilon:g}: {t.transition} {_where(t.alpha_low, t.alpha_high)}")
+        if spec.realizations > 1:
+            where = _where(t.alpha_half_low, t.alpha_half_high)
+            half = (
+                "not within the range" if t.alpha_half is None else f"{t.alpha_half:g}"
+            )
+            print(
+                f"  found in {t.count} of {spec.realizations}; probability 1/2 at "
+                f"alpha {half}, 95% {where}"
+            )
     print(
         f"{result.computed} points computed in {result.wall_time:.1f} s; "
         f"{len(result.records)} points in {args.out}"
     )
     return 0
+
+
+def _where(low: float | None, high: float | None) -> str:
+    """Where a bracket lies, in words (a side is None outside the range)."""
+    if low is None and high is None:
+        return "not bracketed within the range"
+    if low is None:
+        return f"below alpha {high:g} (not within the range)"
+    if high is None:
+        return f"above alpha {low:g} (not within the range)"
+    return f"between alpha {low:g} and {high:g}"
 
 
 def console() -> NoReturn:

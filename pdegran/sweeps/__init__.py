@@ -6,6 +6,9 @@ module                    what it holds
 ``spec``                  :class:`SweepSpec` (grids, model, protocol), the ranges
 ``point``                 :func:`run_point` (one point from a state) and the ramp task
 ``transitions``           :func:`find_transitions` on point records
+``ensemble``              the kinds' probabilities over noise realizations
+                          (:func:`ensemble_points`, :func:`wilson_interval`,
+                          :func:`ensemble_transitions`)
 ``store``                 the output directory (atomic files, resume, CSV tables)
 ``plot``                  :func:`phase_diagram` in the style of Fig. 4
 ``sweep``                 :func:`run_sweep` on Dask, dense or refined (the onset
@@ -22,6 +25,13 @@ imports them.
 
 from __future__ import annotations
 
+from .ensemble import (
+    EnsemblePoint,
+    EnsembleTransition,
+    ensemble_points,
+    ensemble_transitions,
+    wilson_interval,
+)
 from .plot import phase_diagram
 from .point import ramp_point, run_point
 from .spec import SweepSpec, alpha_range, epsilon_range
@@ -42,6 +52,8 @@ from .transitions import Transition, find_transitions
 
 __all__ = [
     "Chain",
+    "EnsemblePoint",
+    "EnsembleTransition",
     "SweepDirectoryError",
     "SweepResult",
     "SweepSpec",
@@ -53,6 +65,8 @@ __all__ = [
     "alpha_range",
     "connect",
     "drive",
+    "ensemble_points",
+    "ensemble_transitions",
     "epsilon_range",
     "find_transitions",
     "local_cluster",
@@ -62,4 +76,5 @@ __all__ = [
     "run_sweep",
     "run_task",
     "single",
+    "wilson_interval",
 ]

@@ -110,19 +110,22 @@ def phase_diagram(
     import matplotlib.pyplot as plt  # not at import: Dask workers need no pyplot
 
     kinds = list(KIND_COLORS)
-    up, down = _kind_grids(records, spec)
-    flat = kinds.index("flat")
-    band = (up == flat) & (down > flat)
     fig, ax = plt.subplots(figsize=(8.5, 5.5), layout="constrained")
     x, y = _edges(spec.epsilons), _edges(spec.alphas)
     halves = np.sort(np.concatenate([x, (x[1:] + x[:-1]) / 2]))
-    cells = np.empty((len(spec.alphas), 2 * len(spec.epsilons)), dtype=int)
-    cells[:, 0::2], cells[:, 1::2] = up, down
-    cmap = ListedColormap(list(KIND_COLORS.values())).with_extremes(under="#f4f4f4")
-    ax.pcolormesh(halves, y, cells, cmap=cmap, vmin=0, vmax=len(kinds) - 1e-9)
+    if spec.realizations > 1:
+        band, present, mixed = _draw_ensemble(ax, records, spec, halves, y)
+    else:
+        up, down = _kind_grids(records, spec)
+        flat = kinds.index("flat")
+        band = (up == flat) & (down > flat)
+        cells = np.empty((len(spec.alphas), 2 * len(spec.epsilons)), dtype=int)
+        cells[:, 0::2], cells[:, 1::2] = up, down
+        cmap = ListedColormap(list(KIND_COLORS.values())).with_extremes(under="#f4f4f4")
+        ax.pcolormesh(halves, y, cells, cmap=cmap, vmin=0, vmax=len(kinds) - 1e-9)
+        present, mixed = {k for k in kinds if (cells == kinds.index(k)).any()}, False
     ax.vlines(x[1:-1], y[0], y[-1], color="0.6", lw=0.5)
     _shade_band(ax, band, x, y)
-    grid = cells
     width = np.min(np.diff(x)) if len(x) > 2 else 1.0
     styles = {
         "onset": ("s", "black", "black"),
@@ -136,15 +139,27 @@ def phase_diagram(
         shift = {"onset": -0.12, "extinction": 0.12, "up": -0.12, "down": 0.12}[
             key
         ] * width
-        _mark(ax, t, t.epsilon + shift, marker, face, edge, spec)
+        if spec.realizations > 1:
+            _mark_half(ax, t, t.epsilon + shift, marker, face, edge, (y[0], y[-1]))
+        else:
+            _mark(ax, t, t.epsilon + shift, marker, face, edge)
     handles = [
         Patch(facecolor=KIND_COLORS[k], edgecolor="gray", label=k)
         for k in kinds
-        if (grid == kinds.index(k)).any()
+        if k in present
     ]
     if band.any():
         handles.append(
             Patch(facecolor="white", edgecolor="0.35", hatch="//", label="hysteresis")
+        )
+    if mixed:
+        handles.append(
+            Patch(
+                facecolor="white",
+                edgecolor="0.35",
+                hatch="..",
+                label="realizations differ\n(colors mixed by probability)",
+            )
         )
     for label, (marker, face, edge) in {
         "onset (from flat)": styles["onset"],
@@ -168,14 +183,81 @@ def phase_diagram(
     ax.set_xlim(x[0], x[-1])
     ax.set_ylim(y[0], y[-1])
     conditions = "alternating conditions, " if spec.period > 1 else ""
+    ensemble = f"{spec.realizations} realizations, " if spec.realizations > 1 else ""
     ax.set_title(
         f"{conditions}R = {spec.radius:g}, D t_d = {spec.diffusion:g}, c = {spec.c:g}, "
-        f"{spec.size}², {spec.steps} steps per point"
+        f"{spec.size}², {ensemble}{spec.steps} steps per point"
     )
     return fig
 
 
-def _mark(ax, t: Transition, x: float, marker: str, face: str, edge: str, spec) -> None:
+def _draw_ensemble(
+    ax, records: list[dict[str, Any]], spec: SweepSpec, halves, y
+) -> tuple[np.ndarray, set[str], bool]:
+    """Draw an ensemble's cells in the colors of their kinds mixed by probability
+    (a down ramp that ended counts as flat), dotted where the realizations differ.
+
+    Returns:
+        tuple: the hysteresis band (the up ramp flat and the down ramp patterned in
+        more than half the realizations), the kinds present, whether any cell is mixed
+    """
+    from matplotlib.colors import to_rgb
+
+    from .ensemble import ensemble_points
+
+    shape = (len(spec.alphas), 2 * len(spec.epsilons))
+    probs: dict[str, np.ndarray] = {}
+    row = {a: j for j, a in enumerate(spec.alphas)}
+    col = {e: i for i, e in enumerate(spec.epsilons)}
+    for point in ensemble_points(records, spec):
+        cell = row[point.alpha], 2 * col[point.epsilon] + (point.direction == "down")
+        for kind, count in point.counts.items():
+            probs.setdefault(kind, np.zeros(shape))[cell] = count / spec.realizations
+    patterned = sum((p for k, p in probs.items() if k != "flat"), np.zeros(shape))
+    probs["flat"] = 1 - patterned  # also where a down ramp ended
+    rgb = sum(p[..., None] * np.array(to_rgb(KIND_COLORS[k])) for k, p in probs.items())
+    ax.pcolormesh(halves, y, rgb)
+    differ = np.max(list(probs.values()), axis=0) < 1 - 1e-12
+    for i, j in zip(*np.nonzero(differ.T), strict=True):
+        ax.add_patch(
+            Rectangle(
+                (halves[i], y[j]),
+                halves[i + 1] - halves[i],
+                y[j + 1] - y[j],
+                fill=False,
+                hatch="..",
+                edgecolor="0.35",
+                linewidth=0,
+            )
+        )
+    band = (probs["flat"][:, 0::2] >= 0.5) & (patterned[:, 1::2] > 0.5)
+    present = {k for k, p in probs.items() if (p > 0).any()}
+    return band, present, bool(differ.any())
+
+
+def _mark_half(
+    ax, t, x: float, marker: str, face: str, edge: str, ends: tuple[float, float]
+) -> None:
+    """An ensemble's transition: its marker where the probability crosses one
+    half, a bar over the interval (to the range's end where a side is open); none
+    where it does not cross within the range."""
+    if t.alpha_half is None:
+        return
+    low = ends[0] if t.alpha_half_low is None else t.alpha_half_low
+    high = ends[1] if t.alpha_half_high is None else t.alpha_half_high
+    ax.plot([x, x], [low, high], color=edge, lw=1)
+    ax.plot(x, t.alpha_half, marker=marker, mfc=face, mec=edge, ms=6, ls="")
+    ax.annotate(
+        f"{t.alpha_half:.3g}",
+        (x, t.alpha_half),
+        xytext=(4, 0),
+        textcoords="offset points",
+        fontsize="x-small",
+        va="center",
+    )
+
+
+def _mark(ax, t: Transition, x: float, marker: str, face: str, edge: str) -> None:
     """One transition: its marker at the patterned side, a bar over its bracket."""
     low, high = t.alpha_low, t.alpha_high
     if low is not None and high is not None:

@@ -114,12 +114,14 @@ def ramp_point(
     alpha: float,
     direction: str,
     previous: dict[str, Any] | None,
+    realization: int = 0,
 ) -> dict[str, Any] | None:
     """The task of one point of a ramp: choose its start, run it.
 
     Up: a point whose predecessor is flat (or that has none) starts from fresh
-    noise with the seed :meth:`SweepSpec.point_seed`; after a pattern it starts from
-    the previous state (from fresh noise, too, if ``carry_up`` is false). Down:
+    noise with the seed :meth:`SweepSpec.point_seed` of its realization; after a
+    pattern it starts from the previous state (from fresh noise, too, if
+    ``carry_up`` is false). Down:
     every point starts from the previous state (the first from the up ramp's top
     point), and the ramp ends after its first flat point.
 
@@ -129,6 +131,7 @@ def ramp_point(
         alpha (float): The point's alpha
         direction (str): "up" or "down"
         previous (dict, optional): The result of the ramp's previous point
+        realization (int): The noise realization the ramp belongs to
 
     Returns:
         dict: ``{"record": ..., "state": ...}``, or None for a point after the end of
@@ -151,8 +154,8 @@ def ramp_point(
         and (previous["record"]["kind"] == "flat" or not sweep.carry_up)
     )
     if fresh:
-        start, t_start = sweep.noise_state(epsilon, alpha).data, 0
-        seed = sweep.point_seed(epsilon, alpha)
+        start = sweep.noise_state(epsilon, alpha, realization).data
+        t_start, seed = 0, sweep.point_seed(epsilon, alpha, realization)
     else:
         start, t_start = previous["state"], previous["record"]["t_end"]
         seed = None

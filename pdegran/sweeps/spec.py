@@ -167,6 +167,9 @@ class SweepSpec:
     """bool: whether the up ramp carries a pattern on to the next alpha (the paper's
     protocol); False starts every up point from fresh noise, so that each kind is the
     one selected from the flat state"""
+    realizations: int = 1
+    """int: independent noise realizations of the sweep (each with its own ramps:
+    see :meth:`point_seed`); realization 0 is the sweep of one realization"""
     refine: bool = True
     """bool: find each onset from fresh noise by a coarse scan and a bisection on the
     alpha grid instead of running every flat point (docs/guide/sweeps.md says what it
@@ -192,7 +195,7 @@ class SweepSpec:
             raise ValueError(msg)
         object.__setattr__(self, "epsilons", epsilons)
         object.__setattr__(self, "alphas", alphas)
-        for name in ("steps", "size", "check_every", "seed"):
+        for name in ("steps", "size", "check_every", "seed", "realizations"):
             lowest = 0 if name == "seed" else 1
             value = check_integer(getattr(self, name), name, minimum=lowest)
             object.__setattr__(self, name, value)
@@ -238,22 +241,29 @@ class SweepSpec:
         length = self.size * self.spacing
         return pde.CartesianGrid([[0, length], [0, length]], self.size, periodic=True)
 
-    def point_seed(self, epsilon: float, alpha: float) -> int:
+    def point_seed(self, epsilon: float, alpha: float, realization: int = 0) -> int:
         """The seed of the fresh noise at (epsilon, alpha), derived from :attr:`seed`.
 
-        The words of the rounded values enter a :class:`numpy.random.SeedSequence`,
-        so seeds differ between points and repeat between runs.
+        The words ``(seed, epsilon, alpha)`` (the bits of the rounded values), and
+        for a realization r > 0 the word r after them, enter a
+        :class:`numpy.random.SeedSequence`, so seeds differ between points and
+        realizations and repeat between runs; realization 0 has the seed of a
+        sweep of one realization.
         """
         words = [
             self.seed,
             _float_words(_rounded(epsilon)),
             _float_words(_rounded(alpha)),
         ]
+        if realization:
+            words.append(check_integer(realization, "realization", minimum=0))
         return int(np.random.SeedSequence(words).generate_state(1, np.uint64)[0])
 
-    def noise_state(self, epsilon: float, alpha: float) -> pde.ScalarField:
-        """Fresh paper noise for the point (epsilon, alpha)."""
-        seed = self.point_seed(epsilon, alpha)
+    def noise_state(
+        self, epsilon: float, alpha: float, realization: int = 0
+    ) -> pde.ScalarField:
+        """Fresh paper noise for the point (epsilon, alpha) of a realization."""
+        seed = self.point_seed(epsilon, alpha, realization)
         return initial_state(self.grid(), mean=self.mean, noise=self.noise, seed=seed)
 
     @property
@@ -272,20 +282,23 @@ class SweepSpec:
     # --- files -----------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
         """The settings as JSON-native values; a dense scan leaves ``refine`` out, so
-        that its ``sweep.json`` is the one pdegran 0.2 wrote."""
+        that its ``sweep.json`` is the one pdegran 0.2 wrote, and a sweep of one
+        realization leaves ``realizations`` out."""
         values = dataclasses.asdict(self)
         values["epsilons"] = list(self.epsilons)
         values["alphas"] = list(self.alphas)
         values["conditions"] = [dict(t) for t in self.conditions]
         if not self.refine:
             del values["refine"]
+        if self.realizations == 1:
+            del values["realizations"]
         return values
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> SweepSpec:
         """The sweep described by :meth:`to_dict`'s output (without ``refine``: a
-        dense scan)."""
-        values = {"refine": False} | dict(values)
+        dense scan; without ``realizations``: one)."""
+        values = {"refine": False, "realizations": 1} | dict(values)
         for key in ("epsilons", "alphas", "conditions"):
             values[key] = tuple(values[key])
         return cls(**values)

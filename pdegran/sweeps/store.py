@@ -6,8 +6,10 @@ Layout (the formats are part of the interface, docs/guide/sweeps.md)::
     points/up-e00-a0003.json     record of the up ramp's point (epsilon 0, alpha 3)
     points/up-e00-a0003.npy      its final state, for every state carried on
     points/noise-e00-a0015.json  a refined sweep's up point from fresh noise
+    points/up-e00-a0003-r01.json the point of noise realization 1 (of several)
     points.csv                   one row per point
     transitions.csv              onset, extinction and changes of kind
+    ensemble.csv                 the kinds' probabilities (several realizations)
     phase_diagram.png            the figure
 
 The points are the tasks of a :class:`~pdegran.sweeps.tasks.TaskStore` in
@@ -25,6 +27,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..core.io import csv_table, write_atomic
+from .ensemble import (
+    TRANSITION_FIELDS,
+    EnsembleTransition,
+    ensemble_points,
+    ensemble_table,
+    ensemble_transitions,
+)
 from .point import DIRECTIONS, RECORD_FIELDS
 from .tasks import TaskStore
 from .transitions import Transition, find_transitions
@@ -37,7 +46,7 @@ FORMAT = 1
 
 SETTINGS_FILE = "sweep.json"
 POINTS_DIR = "points"
-RESULT_FILES = ("points.csv", "transitions.csv", "phase_diagram.png")
+RESULT_FILES = ("points.csv", "transitions.csv", "phase_diagram.png", "ensemble.csv")
 
 
 class SweepDirectoryError(ValueError):
@@ -49,10 +58,14 @@ NOISE = "noise"
 stores every up point as ``up``)"""
 
 
-def point_key(prefix: str, eps_index: int, alpha_index: int) -> str:
-    """str: the key of a point in the store (``up-e00-a0003``): `prefix` is its
-    direction, or :data:`NOISE`"""
-    return f"{prefix}-e{eps_index:02d}-a{alpha_index:04d}"
+def point_key(
+    prefix: str, eps_index: int, alpha_index: int, realization: int = 0
+) -> str:
+    """str: the key of a point in the store (``up-e00-a0003``, and
+    ``up-e00-a0003-r01`` for realization 1): `prefix` is its direction, or
+    :data:`NOISE`"""
+    key = f"{prefix}-e{eps_index:02d}-a{alpha_index:04d}"
+    return f"{key}-r{realization:02d}" if realization else key
 
 
 def _settings(spec: SweepSpec) -> dict[str, Any]:
@@ -165,11 +178,17 @@ class SweepStore:
         self.points.write(key, result["record"], state)
 
     def read_point(
-        self, prefix: str, eps_index: int, alpha_index: int, *, state: bool = False
+        self,
+        prefix: str,
+        eps_index: int,
+        alpha_index: int,
+        realization: int = 0,
+        *,
+        state: bool = False,
     ) -> dict[str, Any] | None:
         """A finished point (``{"record": ..., "state": ...}``), or None; `prefix` is
         as in :func:`point_key`."""
-        key = point_key(prefix, eps_index, alpha_index)
+        key = point_key(prefix, eps_index, alpha_index, realization)
         record = self.points.read(key)
         if record is None:
             return None
@@ -179,22 +198,24 @@ class SweepStore:
         }
 
     def records(self) -> list[dict[str, Any]]:
-        """The records of all finished points, in table order: per epsilon, the up
-        ramp by rising alpha, then the down ramp as it ran (falling alpha)."""
+        """The records of all finished points, in table order: per epsilon and
+        realization, the up ramp by rising alpha, then the down ramp as it ran
+        (falling alpha)."""
         result = []
         n = len(self.spec.alphas)
         for i in range(len(self.spec.epsilons)):
-            if self.spec.refine:
-                result += self._refined_up(i)
-            for direction in ("down",) if self.spec.refine else DIRECTIONS:
-                order = range(n) if direction == "up" else range(n - 1, -1, -1)
-                for j in order:
-                    point = self.read_point(direction, i, j)
-                    if point is not None:
-                        result.append(point["record"])
+            for r in range(self.spec.realizations):
+                if self.spec.refine:
+                    result += self._refined_up(i, r)
+                for direction in ("down",) if self.spec.refine else DIRECTIONS:
+                    order = range(n) if direction == "up" else range(n - 1, -1, -1)
+                    for j in order:
+                        point = self.read_point(direction, i, j, r)
+                        if point is not None:
+                            result.append(point["record"])
         return result
 
-    def _refined_up(self, eps_index: int) -> list[dict[str, Any]]:
+    def _refined_up(self, eps_index: int, realization: int) -> list[dict[str, Any]]:
         """The up ramp of a refined sweep as the dense scan would have run it: at
         each alpha the point from fresh noise after a flat point (or none), else the
         one carried on (:func:`~pdegran.sweeps.point.ramp_point`'s rule); the probes
@@ -203,23 +224,35 @@ class SweepStore:
         result, carried = [], False
         for j in range(len(self.spec.alphas)):
             prefix = "up" if carried and self.spec.carry_up else NOISE
-            point = self.read_point(prefix, eps_index, j)
+            point = self.read_point(prefix, eps_index, j, realization)
             if point is not None:
                 result.append(point["record"])
                 carried = point["record"]["kind"] != "flat"
         return result
 
     # --- tables and figure --------------------------------------------------------
-    def write_results(self, records: list[dict[str, Any]]) -> list[Transition]:
-        """Write ``points.csv``, ``transitions.csv`` and ``phase_diagram.png``."""
+    def write_results(
+        self, records: list[dict[str, Any]]
+    ) -> list[Transition] | list[EnsembleTransition]:
+        """Write ``points.csv``, ``transitions.csv`` and ``phase_diagram.png``, and
+        for several realizations ``ensemble.csv`` (docs/guide/sweeps.md)."""
         import matplotlib.pyplot as plt
 
         from .plot import phase_diagram
 
-        rows = [[record[key] for key in RECORD_FIELDS] for record in records]
-        write_atomic(self.path / "points.csv", csv_table(list(RECORD_FIELDS), rows))
-        transitions = find_transitions(records)
-        header = ["epsilon", "transition", "alpha_low", "alpha_high"]
+        fields = list(RECORD_FIELDS)
+        if self.spec.realizations > 1:
+            fields.insert(fields.index("direction") + 1, "realization")
+        rows = [[record[key] for key in fields] for record in records]
+        write_atomic(self.path / "points.csv", csv_table(fields, rows))
+        if self.spec.realizations > 1:
+            header, rows = ensemble_table(ensemble_points(records, self.spec))
+            write_atomic(self.path / "ensemble.csv", csv_table(header, rows))
+            transitions = ensemble_transitions(records, self.spec)
+            header = list(TRANSITION_FIELDS)
+        else:
+            transitions = find_transitions(records)
+            header = ["epsilon", "transition", "alpha_low", "alpha_high"]
         rows = [[getattr(t, key) for key in header] for t in transitions]
         write_atomic(self.path / "transitions.csv", csv_table(header, rows))
         buffer = io.BytesIO()

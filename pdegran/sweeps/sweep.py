@@ -84,49 +84,62 @@ def _point(
     direction: str,
     i: int,
     j: int,
+    r: int,
     previous: TaskResult | None,
     *,
-    key: str | None = None,
+    prefix: str | None = None,
 ) -> Task:
-    """The task of the point (direction, epsilon index i, alpha index j), stored
-    under `key` (default: the point's key on its ramp)."""
+    """The task of the point (direction, epsilon index i, alpha index j) of
+    realization `r`, stored under the key with `prefix` (default: `direction`). The
+    records of a sweep of several realizations carry their ``realization``."""
     return Task(
-        key=key or point_key(direction, i, j),
+        key=point_key(prefix or direction, i, j, r),
         function=ramp_point,
-        args=(spec.to_dict(), spec.epsilons[i], spec.alphas[j], direction, previous),
+        args=(
+            spec.to_dict(),
+            spec.epsilons[i],
+            spec.alphas[j],
+            direction,
+            previous,
+            r,
+        ),
         array="state",
         keep=lambda record: _keeps_state(record, spec, j),
+        labels={"realization": r} if spec.realizations > 1 else {},
     )
 
 
-def _down(spec: SweepSpec, i: int, top: TaskResult, ended: list[int]) -> Chain:
-    """The down ramp of epsilon `i` from the up ramp's `top`, which ends after its
-    first flat point (the number of points it skips goes to `ended`)."""
+def _down(spec: SweepSpec, i: int, r: int, top: TaskResult, ended: list[int]) -> Chain:
+    """The down ramp of epsilon `i` and realization `r` from the up ramp's `top`,
+    which ends after its first flat point (the number of points it skips goes to
+    `ended`)."""
     n = len(spec.alphas)
     previous = top
     for k, j in enumerate(range(n - 1, -1, -1)):
-        previous = yield _point(spec, "down", i, j, previous)
+        previous = yield _point(spec, "down", i, j, r, previous)
         if previous.record["kind"] == "flat":
             ended.append(n - 1 - k)
             return
 
 
-def _ramps(spec: SweepSpec, i: int, ended: list[int]) -> Chain:
-    """The chain of epsilon `i`, dense: the up ramp, then the down ramp from its
-    top."""
+def _ramps(spec: SweepSpec, i: int, r: int, ended: list[int]) -> Chain:
+    """The chain of epsilon `i` and realization `r`, dense: the up ramp, then the
+    down ramp from its top."""
     previous = None
     for j in range(len(spec.alphas)):
-        previous = yield _point(spec, "up", i, j, previous)
-    yield from _down(spec, i, previous, ended)
+        previous = yield _point(spec, "up", i, j, r, previous)
+    yield from _down(spec, i, r, previous, ended)
 
 
-def _noise(spec: SweepSpec, i: int, j: int) -> Task:
+def _noise(spec: SweepSpec, i: int, j: int, r: int) -> Task:
     """The up point at alpha index `j` from fresh noise: stored as ``noise-...``,
     since it does not depend on the ramp before it."""
-    return _point(spec, "up", i, j, None, key=point_key(NOISE, i, j))
+    return _point(spec, "up", i, j, r, None, prefix=NOISE)
 
 
-def _onset_search(spec: SweepSpec, i: int, found: dict[int, TaskResult]) -> Chain:
+def _onset_search(
+    spec: SweepSpec, i: int, r: int, found: dict[int, TaskResult]
+) -> Chain:
     """The up ramp's points from fresh noise that bracket the onset: every
     :data:`COARSE_STRIDE`-th alpha until one is patterned (or the top is reached),
     then a bisection of the last interval down to neighbouring alphas. Each result
@@ -135,29 +148,29 @@ def _onset_search(spec: SweepSpec, i: int, found: dict[int, TaskResult]) -> Chai
     flat, patterned = -1, None  # -1: below the range
     while patterned is None and flat < n - 1:
         j = min(flat + COARSE_STRIDE, n - 1)
-        found[j] = yield _noise(spec, i, j)
+        found[j] = yield _noise(spec, i, j, r)
         if found[j].record["kind"] == "flat":
             flat = j
         else:
             patterned = j
     while patterned is not None and patterned - flat > 1:
         j = (flat + patterned) // 2
-        found[j] = yield _noise(spec, i, j)
+        found[j] = yield _noise(spec, i, j, r)
         if found[j].record["kind"] == "flat":
             flat = j
         else:
             patterned = j
 
 
-def _refined_ramps(spec: SweepSpec, i: int, ended: list[int]) -> Chain:
-    """The chain of epsilon `i`, refined: the onset from noise by
+def _refined_ramps(spec: SweepSpec, i: int, r: int, ended: list[int]) -> Chain:
+    """The chain of epsilon `i` and realization `r`, refined: the onset from noise by
     :func:`_onset_search` (the flat points below it that it did not run are assumed
     flat), then the up ramp from the onset on and the down ramp as in the dense
     scan. Points from fresh noise are stored as ``noise-...`` and those carried as
     ``up-...``, so each key is one computation whichever path reaches it."""
     n = len(spec.alphas)
     found: dict[int, TaskResult] = {}
-    yield from _onset_search(spec, i, found)
+    yield from _onset_search(spec, i, r, found)
     onset = min(
         (j for j, r in found.items() if r.record["kind"] != "flat"), default=n - 1
     )
@@ -165,16 +178,17 @@ def _refined_ramps(spec: SweepSpec, i: int, ended: list[int]) -> Chain:
     previous = found[onset]
     for j in range(onset + 1, n):
         fresh = previous.record["kind"] == "flat" or not spec.carry_up
-        task = _noise(spec, i, j) if fresh else _point(spec, "up", i, j, previous)
+        task = _noise(spec, i, j, r) if fresh else _point(spec, "up", i, j, r, previous)
         previous = yield task
-    yield from _down(spec, i, previous, ended)
+    yield from _down(spec, i, r, previous, ended)
 
 
 def _missing(store: SweepStore) -> int:
     """The number of points of the dense scan not yet finished (the chains take
     those they skip off the count)."""
     spec = store.spec
-    return 2 * len(spec.epsilons) * len(spec.alphas) - len(store.points.keys())
+    total = 2 * len(spec.epsilons) * len(spec.alphas) * spec.realizations
+    return total - len(store.points.keys())
 
 
 def run_sweep(
@@ -228,7 +242,11 @@ def run_sweep(
 
         bar.set_description("sweep")
         ramps = _refined_ramps if spec.refine else _ramps
-        chains = [ramps(spec, i, ended) for i in range(len(spec.epsilons))]
+        chains = [
+            ramps(spec, i, r, ended)
+            for i in range(len(spec.epsilons))
+            for r in range(spec.realizations)
+        ]
         computed = drive(chains, store.points, get_client, on_result=count)
         count()
         bar.refresh()
