@@ -239,13 +239,15 @@ def _mark_half(
     ax, t, x: float, marker: str, face: str, edge: str, ends: tuple[float, float]
 ) -> None:
     """An ensemble's transition: its marker where the probability crosses one
-    half, a bar over the interval (to the range's end where a side is open); none
-    where it does not cross within the range."""
+    half, a bar over the interval (dotted to the range's end where a side is open);
+    none where it does not cross within the range."""
     if t.alpha_half is None:
         return
-    low = ends[0] if t.alpha_half_low is None else t.alpha_half_low
-    high = ends[1] if t.alpha_half_high is None else t.alpha_half_high
-    ax.plot([x, x], [low, high], color=edge, lw=1)
+    for side, end in ((t.alpha_half_low, ends[0]), (t.alpha_half_high, ends[1])):
+        if side is None:  # open: dotted to the end of the range
+            ax.plot([x, x], [t.alpha_half, end], color=edge, lw=0.6, ls=":")
+        else:
+            ax.plot([x, x], [t.alpha_half, side], color=edge, lw=1)
     ax.plot(x, t.alpha_half, marker=marker, mfc=face, mec=edge, ms=6, ls="")
     ax.annotate(
         f"{t.alpha_half:.3g}",

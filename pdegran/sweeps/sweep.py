@@ -1,9 +1,11 @@
-"""Run a sweep on Dask: one chain of tasks per epsilon, results streamed back.
+"""Run a sweep on Dask: one chain of tasks per epsilon and realization, results
+streamed back.
 
 Each point is a task (:func:`~pdegran.sweeps.point.ramp_point`) that starts from the
-previous point of its ramp, so the points of one epsilon form a chain (the up ramp,
-then the down ramp from the up ramp's top) and the chains of all epsilons run side by
-side on :func:`~pdegran.sweeps.tasks.drive`. The client writes each point into the
+previous point of its ramp, so the points of one epsilon and noise realization form
+a chain (the up ramp, then the down ramp from the up ramp's top) and the chains of
+all epsilons and realizations run side by side on
+:func:`~pdegran.sweeps.tasks.drive`. The client writes each point into the
 output directory as it comes back; the workers need no shared file system.
 
 A refined sweep (``SweepSpec.refine``, the default) runs the points of an up ramp
