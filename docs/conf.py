@@ -136,6 +136,7 @@ STUDY_PAGES = {
     "results/stability_map": "stability_map",
     "results/float32_drift": "float32_drift",
     "results/oscillon_search": "oscillon_search",
+    "results/ensembles": "ensembles",
 }
 
 
