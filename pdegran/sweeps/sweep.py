@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Any
 
 from tqdm.auto import tqdm
 
+from .ensemble import EnsembleTransition
 from .point import ramp_point
 from .store import NOISE, SweepStore, point_key
 from .tasks import (
@@ -62,8 +63,9 @@ class SweepResult:
     """:class:`~pdegran.sweeps.SweepSpec`: the settings"""
     records: list[dict[str, Any]]
     """list: the record of every point, in the order of ``points.csv``"""
-    transitions: list[Transition]
-    """list: the transitions, as in ``transitions.csv``"""
+    transitions: list[Transition] | list[EnsembleTransition]
+    """list: the transitions, as in ``transitions.csv`` (of the ensemble, for several
+    realizations)"""
     computed: int
     """int: points simulated in this call (0 when a finished sweep is resumed)"""
     wall_time: float

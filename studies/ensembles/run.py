@@ -34,7 +34,6 @@ from pdegran.core.io import csv_table, write_atomic
 from pdegran.sweeps import (
     SweepSpec,
     alpha_range,
-    connect,
     ensemble_points,
     run_sweep,
 )
@@ -48,11 +47,11 @@ KEPT = ("sweep.json", "transitions.csv", "ensemble.csv", "phase_diagram.png")
 _logger = logging.getLogger("ensembles")
 
 
-def _sweep(spec: SweepSpec, name: str, args, client) -> list[dict]:
+def _sweep(spec: SweepSpec, name: str, args) -> list[dict]:
     """Run (or resume) one sweep, keep its tables; its records."""
     start = time.perf_counter()
-    result = run_sweep(
-        spec, args.out / name, client=client(), resume=True, progress=False
+    result = run_sweep(  # a cluster of its own, started only if a point is missing
+        spec, args.out / name, workers=args.workers, resume=True, progress=False
     )
     _logger.info(
         "%s: %d points computed, %d in all, %.1f s",
@@ -80,7 +79,7 @@ def _spec(args, c: float, *, realizations: int, **changes) -> SweepSpec:
     )
 
 
-def grid(args, client) -> None:
+def grid(args) -> None:
     """The brackets of onset and extinction at c = 0.7 against 128^2."""
     with open(FIG4) as f:
         reference = {(r["epsilon"], r["transition"]): r for r in csv.DictReader(f)}
@@ -88,7 +87,7 @@ def grid(args, client) -> None:
     for size in args.sizes:
         args.size = size
         spec = _spec(args, 0.7, realizations=1)
-        _sweep(spec, f"grid-{size}", args, client)
+        _sweep(spec, f"grid-{size}", args)
         with open(args.out / f"grid-{size}" / "transitions.csv") as f:
             for t in csv.DictReader(f):
                 ref = reference.get((t["epsilon"], t["transition"]))
@@ -130,12 +129,12 @@ def _crossing(records, spec, eps, direction, transition):
     return half_crossing(points, transition)
 
 
-def hysteresis(args, client) -> None:
+def hysteresis(args) -> None:
     """The band width against c from the crossings of one half."""
     rows = []
     for c in args.cs:
         spec = _spec(args, c, realizations=args.realizations)
-        records = _sweep(spec, f"hysteresis-c{c:g}-{args.size}", args, client)
+        records = _sweep(spec, f"hysteresis-c{c:g}-{args.size}", args)
         for eps in spec.epsilons:
             on = _crossing(records, spec, eps, "up", "onset")
             off = _crossing(records, spec, eps, "down", "extinction")
@@ -171,16 +170,14 @@ def _plot_bands(rows, path: Path, args) -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")
-    for k, c in enumerate(args.cs):
-        mine = [r for r in rows if r[0] == c and r[8] is not None]
-        x = [r[1] + 0.06 * (k - len(args.cs) / 2) for r in mine]
+    for eps in args.eps:
+        mine = [r for r in rows if r[1] == eps and r[8] is not None]
+        x = [r[0] for r in mine]
         y = [r[8] for r in mine]
         lo = [r[8] - r[9] if r[9] is not None else 0 for r in mine]
         hi = [r[10] - r[8] if r[10] is not None else 0 for r in mine]
-        ax.errorbar(
-            x, y, yerr=[lo, hi], marker="o", ls="-", capsize=2, label=f"c = {c:g}"
-        )
-    ax.set_xlabel("ε")
+        ax.errorbar(x, y, yerr=[lo, hi], marker="o", capsize=3, label=f"ε = {eps:g}")
+    ax.set_xlabel("c")
     ax.set_ylabel("band width in α (onset − extinction)")  # noqa: RUF001
     ax.set_title(f"{args.size}², {args.realizations} realizations, {args.steps} steps")
     ax.legend(fontsize="small")
@@ -188,13 +185,13 @@ def _plot_bands(rows, path: Path, args) -> None:
     plt.close(fig)
 
 
-def stripes(args, client) -> None:
+def stripes(args) -> None:
     """Where squares from noise cross a probability of one half; the Case-2
     fractions of the squares and stripes from noise."""
     rows, fractions = [], []
     for c in args.cs:
         spec = _spec(args, c, realizations=args.realizations, carry_up=False)
-        records = _sweep(spec, f"stripes-c{c:g}-{args.size}", args, client)
+        records = _sweep(spec, f"stripes-c{c:g}-{args.size}", args)
         for eps in spec.epsilons:
             half = _crossing(records, spec, eps, "up", "up:stripes->squares")
             rows.append([c, eps, *half])
@@ -247,8 +244,7 @@ def main(argv: list[str] | None = None) -> None:
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
     args.results.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    with connect(workers=args.workers) as client:
-        PARTS[args.part](args, client)
+    PARTS[args.part](args)
     _logger.info("%s took %.1f s", args.part, time.perf_counter() - start)
 
 

@@ -363,3 +363,25 @@ def test_sigkilled_ensemble_sweep_resumes_to_identical_files(
     for path, mtime in done.items():
         assert path.stat().st_mtime_ns == mtime
     assert _files(out) == _files(ensemble)
+
+
+def test_phase_diagram_of_an_ensemble():
+    """The band where the up ramp is flat and the down ramp patterned in more than
+    half the realizations (alpha 3 only: 2/3 and 2/3), the cells that differ."""
+    import matplotlib.pyplot as plt
+
+    from pdegran.sweeps import phase_diagram
+    from pdegran.sweeps.plot import _draw_ensemble, _edges
+
+    fig, ax = plt.subplots()
+    x, y = _edges(SPEC.epsilons), _edges(SPEC.alphas)
+    halves = np.sort(np.concatenate([x, (x[1:] + x[:-1]) / 2]))
+    band, present, mixed = _draw_ensemble(ax, RECORDS, SPEC, halves, y)
+    assert band[:, 0].tolist() == [False, False, True, False, False]
+    assert present == {"flat", "squares", "stripes"}
+    assert mixed
+    plt.close(fig)
+    transitions = ensemble_transitions(RECORDS, SPEC)
+    figure = phase_diagram(RECORDS, transitions, spec=SPEC)
+    assert "3 realizations" in figure.axes[0].get_title()
+    plt.close(figure)
