@@ -160,11 +160,12 @@ class EnsembleTransition:
     The probability is, along the transition's ramp: for the ``onset``, that the up
     point is patterned; for the ``extinction``, that the down ramp is flat or has
     ended (over all realizations); for a change of kind ``ramp:A->B``, that the
-    ramp's point is of kind B. :attr:`alpha_half` interpolates linearly between
-    the first two neighbouring points of the ramp (in the order it runs) where the
-    probability goes from below one half to one half or more; the interval runs from
-    the last point before them whose Wilson interval lies wholly below one half to
-    the first point after them whose interval lies wholly above (a side is None
+    ramp's point is of kind B (changes into one kind share it). :attr:`alpha_half`
+    interpolates linearly between the first two neighbouring points of the ramp (in
+    the order it runs) where the probability goes from below one half to one half
+    or more; the interval runs from the last point before them whose Wilson
+    interval lies wholly below one half to the first point after them whose
+    interval lies wholly above (a side is None
     where no such point lies within the range).
     """
 
