@@ -139,6 +139,7 @@ STUDY_PAGES = {
     "results/walls": "walls",
     "results/period4": "period4",
     "results/kinks": "kinks",
+    "results/ensembles": "ensembles",
 }
 
 
