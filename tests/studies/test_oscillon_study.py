@@ -42,6 +42,7 @@ def record(alpha, outcome, arrangement="none", count=0, label="bump-10-2", **kw)
 """
 
 
+@pytest.mark.slow
 def test_tracker_stops_a_decaying_or_invading_run(study_python):
     """With `stop`, the run ends at the census that found decay or invasion."""
     code = """
@@ -60,6 +61,7 @@ def test_tracker_stops_a_decaying_or_invading_run(study_python):
     study_python("oscillon_search", TRIALS + textwrap.dedent(code))
 
 
+@pytest.mark.slow
 def test_trial_round_trip_key_and_bad_input(study_python):
     """Plain values in and out; the key names the settings; bad input is refused."""
     code = """
@@ -107,6 +109,7 @@ def test_trial_round_trip_key_and_bad_input(study_python):
     study_python("oscillon_search", TRIALS + textwrap.dedent(code))
 
 
+@pytest.mark.slow
 def test_patch_seed_is_cut_from_its_source_scene(study_python):
     """A patch seed runs the source scene with the noise seed, then cuts it."""
     code = """
@@ -134,6 +137,7 @@ def test_patch_seed_is_cut_from_its_source_scene(study_python):
     study_python("oscillon_search", TRIALS + textwrap.dedent(code))
 
 
+@pytest.mark.slow
 def test_gaps_are_the_lower_edges_of_survival(study_python):
     """One gap per seed: its last decay below its first survival, unless that is
     a target already."""

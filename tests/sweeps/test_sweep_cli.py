@@ -114,6 +114,7 @@ def test_finished_sweep_resumed_simulates_nothing(finished, dask_client, capsys)
         assert (finished / name).read_bytes() == text
 
 
+@pytest.mark.slow
 def test_sigkilled_sweep_resumes_to_the_same_tables(
     finished, dask_client, tmp_path, killed_cli
 ):

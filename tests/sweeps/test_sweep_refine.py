@@ -190,6 +190,7 @@ def test_refined_tiny_sweep_runs_dense_points_only(refined, tmp_path, dask_clien
     assert _table(refined, "transitions.csv") == _table(dense, "transitions.csv")
 
 
+@pytest.mark.slow
 def test_sigkilled_refined_sweep_resumes_to_identical_files(
     refined, dask_client, tmp_path, killed_cli
 ):

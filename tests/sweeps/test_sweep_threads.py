@@ -84,6 +84,7 @@ if __name__ == "__main__":
 """
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("started", [False, True])
 def test_worker_that_imported_numba_early_runs_one_thread(tmp_path, started):
     """A worker whose main module imported numba before Dask set its environment

@@ -69,6 +69,7 @@ def test_kernel_equals_reference_at_range_edges(rng, radius, dx):
         )
 
 
+@pytest.mark.slow
 def test_custom_functions_are_compiled_and_match_reference(rng):
     """A user's slope and mobility functions run in the kernel and in the twin."""
 
