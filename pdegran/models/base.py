@@ -181,6 +181,15 @@ class PatternModel:
     growth_kind: ClassVar[str] = "factor"
     """str: "factor" (per step, maps) or "rate" (per unit time, continuous models)"""
 
+    def inside(self, grid: CartesianGrid) -> np.ndarray | None:
+        """The mask of the model's container on `grid` (True = inside), or None: the
+        whole grid (a model without containers).
+
+        Args:
+            grid (:class:`~pde.grids.CartesianGrid`): The grid of the state
+        """
+        return None
+
     @abstractmethod
     def check_state(self, state: FieldBase) -> None:
         """Check that the model can advance `state`; raise :class:`ValueError` if not.

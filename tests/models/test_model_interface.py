@@ -47,6 +47,13 @@ def test_every_model_is_a_pattern_model(model):
     )
 
 
+def test_without_a_container_every_model_is_inside_everywhere(model):
+    """inside(grid) is None (the whole grid) for every model without a container, so
+    analysis that takes the mask works on any model's state."""
+    eq, _, _ = model
+    assert eq.inside(grid()) is None
+
+
 def test_initial_state_is_reproducible_and_accepted(model):
     """initial_state(grid, seed=...) gives the same state for the same seed, which the
     model accepts, and another one for another seed."""
