@@ -74,7 +74,6 @@ class MobilityTracker(TrackedSeries, TrackerBase):
             (info or {}).get("solver") if self.eq is None and every_step else None
         )
         self._t_end = (info or {}).get("controller", {}).get("t_end")
-        self._field = field
         self._waiting: tuple[float, int] | None = None  # (time, solver steps then)
         return super().initialize(field, info)
 

@@ -4,15 +4,14 @@ one line naming the file; it never continues from damaged data."""
 
 from __future__ import annotations
 
-import json
 import shutil
 import subprocess
 import sys
 
 import h5py
 import numpy as np
-import pde
 import pytest
+from run_outputs import results as frames
 
 from pdegran.cli import main
 
@@ -37,16 +36,6 @@ def replace_then_die(src, dst):
 os.replace = replace_then_die
 sys.exit(main(sys.argv[2:]))
 """
-
-
-def frames(out) -> tuple[np.ndarray, np.ndarray, dict]:
-    """The stored frames and times, and the summary without its run time."""
-    with pde.FileStorage(out / "trajectory.h5", write_mode="read_only") as stored:
-        times, data = np.array(stored.times), np.array(stored.data)
-    summary = json.loads((out / "summary.json").read_text())
-    summary.pop("runtime_s")
-    summary.pop("profiler")
-    return times, data, summary
 
 
 @pytest.fixture(scope="module")

@@ -13,6 +13,7 @@ import time
 import numpy as np
 import pde
 import pytest
+from run_outputs import results
 
 from pdegran.core.io import DirectoryBusyError, DirectoryLock
 from pdegran.runs.directory import SUMMARY
@@ -36,16 +37,6 @@ def pdegran_run(out, *args, limit: int | None = None, **kwargs):
         timeout=600,
         **kwargs,
     )
-
-
-def results(out) -> tuple[np.ndarray, np.ndarray, dict]:
-    """The stored frames and the summary without its run time."""
-    with pde.FileStorage(out / "trajectory.h5", write_mode="read_only") as stored:
-        times, data = np.array(stored.times), np.array(stored.data)
-    summary = json.loads((out / SUMMARY).read_text())
-    summary.pop("runtime_s")
-    summary.pop("profiler")
-    return times, data, summary
 
 
 @pytest.mark.slow

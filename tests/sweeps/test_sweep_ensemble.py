@@ -3,12 +3,13 @@ bookkeeping (counts, probabilities, Wilson intervals, crossings of one half)."""
 
 from __future__ import annotations
 
-import csv
 import json
 import signal
 
 import numpy as np
 import pytest
+from sweep_outputs import files as _files
+from sweep_outputs import table as _table
 
 from pdegran.cli import main
 from pdegran.sweeps import (
@@ -39,18 +40,6 @@ def _cli(out, client, *extra) -> int:
     """Run the small sweep through the command line on the shared cluster."""
     address = client.scheduler.address
     return main(["sweep", *SMALL, "--out", str(out), "--scheduler", address, *extra])
-
-
-def _files(out) -> dict[str, bytes]:
-    """Every file of a sweep directory by its relative path."""
-    return {
-        str(p.relative_to(out)): p.read_bytes() for p in out.rglob("*") if p.is_file()
-    }
-
-
-def _table(out, name: str) -> list[dict[str, str]]:
-    with open(out / name) as f:
-        return list(csv.DictReader(f))
 
 
 @pytest.fixture(scope="module")

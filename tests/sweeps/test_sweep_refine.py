@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-import csv
 import json
 import signal
 
 import pytest
+from sweep_outputs import files as _files
+from sweep_outputs import table as _table
 
 from pdegran.cli import main
 from pdegran.sweeps import (
@@ -61,13 +62,6 @@ def _cli(out, client, *extra) -> int:
     return main(["sweep", *TINY, "--out", str(out), "--scheduler", address, *extra])
 
 
-def _files(out) -> dict[str, bytes]:
-    """Every file of a sweep directory by its relative path."""
-    return {
-        str(p.relative_to(out)): p.read_bytes() for p in out.rglob("*") if p.is_file()
-    }
-
-
 # --- the dense chain as pdegran 0.2 and 0.3.0.dev0 ran it, kept as the reference ------
 def _dense_point(spec, direction, i, j, previous):
     top = len(spec.alphas) - 1
@@ -109,12 +103,6 @@ def test_no_refine_writes_the_files_of_the_dense_scan(tmp_path, dask_client):
     drive(chains, reference.points, dask_client)
     reference.write_results(reference.records())
     assert _files(out) == _files(reference.path)
-
-
-def _table(out, name: str) -> list[dict[str, str]]:
-    """The rows of a CSV table of a sweep."""
-    with open(out / name) as f:
-        return list(csv.DictReader(f))
 
 
 def _ramp_of(transition: str) -> str:
