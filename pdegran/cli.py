@@ -198,7 +198,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             overwrite=args.overwrite,
             write_share=None if args.write_every_frame else WRITE_SHARE,
         )
-    except (ValueError, RuntimeError) as err:
+    except (ValueError, RuntimeError, FloatingPointError) as err:
         parser.exit(2, f"pdegran: error: {err}\n")
     except WriteError as err:
         parser.exit(WRITE_FAILED, f"pdegran: error: {_write_failure(err)}\n")

@@ -6,7 +6,8 @@ compare one numba thread with two skip where numba has one thread (e.g. under
 ``NUMBA_NUM_THREADS=1``); with ``PDEGRAN_REQUIRE_THREADS=2`` in the environment (as
 ``.ci/run`` sets it) the session refuses to start unless numba may use two threads.
 The property tests (Hypothesis) run the profile named by ``HYPOTHESIS_PROFILE``:
-``quick`` (the default, 30 examples a test) or ``thorough`` (500).
+``quick`` (the default: 30 examples a test, the same in every run) or ``thorough``
+(500, new ones in every run).
 """
 
 from __future__ import annotations
@@ -22,15 +23,19 @@ from hypothesis import HealthCheck, settings
 
 mpl.use("Agg")
 
-# Hypothesis: few examples in the quick suite, more with HYPOTHESIS_PROFILE=thorough;
+# Hypothesis: few examples in the quick suite, drawn from a fixed seed so that CI
+# reruns the same ones; more, and new ones each run, with HYPOTHESIS_PROFILE=thorough;
 # no deadline, since the first example of a kernel compiles it
 settings.register_profile(
     "quick",
     max_examples=30,
+    derandomize=True,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
 )
-settings.register_profile("thorough", settings.get_profile("quick"), max_examples=500)
+settings.register_profile(
+    "thorough", settings.get_profile("quick"), max_examples=500, derandomize=False
+)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "quick"))
 
 REQUIRE_THREADS = "PDEGRAN_REQUIRE_THREADS"

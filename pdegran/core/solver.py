@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
+import numpy as np
 from pde.solvers.base import SolverBase
 
 from ..models.base import TIME_UNIT, MapPDE, MapStepError, check_time_step, step_index
@@ -91,11 +92,12 @@ class MapSolver(SolverBase):
             first = step_index(t_start)
             last = max(first + 1, step_index(t_end))
             for n in range(first, last):
-                try:
-                    result = steps[n % period](data)
-                except MapStepError as err:
+                try:  # an overflow stops the run at its step, not as a warning
+                    with np.errstate(over="raise", invalid="raise"):
+                        result = steps[n % period](data)
+                except (MapStepError, FloatingPointError) as err:
                     msg = f"In the step n={n} -> {n + 1}: {err}"
-                    raise MapStepError(msg) from err
+                    raise type(err)(msg) from err
                 if not math.isfinite(data.sum()):
                     msg = f"The state became non-finite in the step n={n} -> {n + 1}"
                     raise FloatingPointError(msg)

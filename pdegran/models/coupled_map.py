@@ -67,7 +67,10 @@ def coupling_filter(k2: np.ndarray, beta: float) -> np.ndarray:
     Returns:
         :class:`~numpy.ndarray`: f, with f(0) = 1 (the filter keeps the mean)
     """
-    return (1.0 + 0.5 * beta * k2) * np.exp(-0.5 * k2)
+    # beta times the bounded k^2 e^{-k^2/2} (at most 2/e), not (1 + beta k^2 / 2)
+    # times e^{-k^2/2}: finite for every finite beta, where that product overflows
+    decay = np.exp(-0.5 * k2)
+    return decay + 0.5 * beta * (k2 * decay)
 
 
 def flat_state(r: float) -> float:

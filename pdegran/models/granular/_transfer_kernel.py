@@ -224,7 +224,12 @@ def _settle(padded, weight, pad, i, lower, demand, scale_args, result):
 
 @nb.njit(fastmath=FASTMATH, error_model="numpy")
 def _gather_higher(padded, weight, pad, i, di, dj, weights, c, gain):
-    """Add to each site of line `i` what its higher neighbours send it."""
+    """Add to each site of line `i` what its higher neighbours send it.
+
+    The sender's per-unit outflow multiplies the weighted G it summed in its demand
+    (not the weight times its per-unit G), so that a weighted G below the subnormal
+    range is lost on both sides and mass stays conserved there too.
+    """
     n1 = gain.shape[0]
     zero = padded.dtype.type(0)
     nothing = -zero
@@ -245,10 +250,10 @@ def _gather_higher(padded, weight, pad, i, di, dj, weights, c, gain):
             diff2 = row2[j] - centre[j]
             diff3 = row3[j] - centre[j]
             total = gain[j]
-            total += _weigh(a0, w0[j] * _slope(diff0, c)) if diff0 > zero else nothing
-            total += _weigh(a1, w1[j] * _slope(diff1, c)) if diff1 > zero else nothing
-            total += _weigh(a2, w2[j] * _slope(diff2, c)) if diff2 > zero else nothing
-            total += _weigh(a3, w3[j] * _slope(diff3, c)) if diff3 > zero else nothing
+            total += w0[j] * _weigh(a0, _slope(diff0, c)) if diff0 > zero else nothing
+            total += w1[j] * _weigh(a1, _slope(diff1, c)) if diff1 > zero else nothing
+            total += w2[j] * _weigh(a2, _slope(diff2, c)) if diff2 > zero else nothing
+            total += w3[j] * _weigh(a3, _slope(diff3, c)) if diff3 > zero else nothing
             gain[j] = total
 
 

@@ -126,6 +126,8 @@ def transfer_numpy(
     for i, j, weight in offsets:
         diff = sigma_at(i, j) - sigma  # neighbours inside with more grains send to r
         higher = inside & inside_at(i, j) & (diff > 0)
-        sent = per_unit_at(i, j) * weight * slope(np.where(higher, diff, 1.0), c)
+        # the per-unit outflow times the weighted G that the sender summed, so that
+        # a weighted G lost below the subnormal range is lost on both sides
+        sent = per_unit_at(i, j) * (weight * slope(np.where(higher, diff, 1.0), c))
         result += np.where(higher, sent, 0.0)
     return np.where(inside, result, 0.0), case2 & inside
