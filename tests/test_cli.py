@@ -236,6 +236,20 @@ def test_errors_print_one_line_and_exit_2(tmp_path, capsys, argv, message):
     assert not out.exists()
 
 
+@pytest.mark.parametrize("setting", ["r=1e308", "beta=1e308", "r=1e200"])
+def test_a_state_beyond_the_float_range_is_one_line(tmp_path, capsys, setting):
+    """Settings that pass the bounds but drive the field to overflow stop the run at
+    the step where it happens: one line naming the step, status 2, also where numpy
+    only warns (its default)."""
+    argv = ["run", "ccm-stripes", "--steps", "3", "--size", "24", "--no-progress"]
+    with np.errstate(all="warn"), pytest.raises(SystemExit) as exc:
+        main([*argv, "--set", setting, "--out", str(tmp_path / "out")])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    assert "In the step n=" in err and "overflow" in err
+
+
 def test_sweep_settings_are_the_fields_of_the_sweep(capsys):
     """--set takes every field of SweepSpec but those with options of their own and
     the conditions; the help names each of them and each of the options."""
