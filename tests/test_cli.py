@@ -247,7 +247,8 @@ def test_a_state_beyond_the_float_range_is_one_line(tmp_path, capsys, setting):
     assert exc.value.code == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1, err
-    assert "In the step n=" in err and "overflow" in err
+    assert "In the step n=" in err
+    assert "overflow" in err
 
 
 def test_sweep_settings_are_the_fields_of_the_sweep(capsys):

@@ -211,6 +211,36 @@ def stripes(args) -> None:
     write_atomic(args.results / "stripes.csv", csv_table(header, rows))
     header = ["c", "epsilon", "alpha", "realization", "kind", "case2_fraction"]
     write_atomic(args.results / "case2.csv", csv_table(header, fractions))
+    _plot_case2(fractions, args.results / "case2.png", args)
+
+
+CASE2_BOUNDS = {"squares": (0.85, "above"), "stripes": (0.80, "below")}
+"""dict: the paper's Case-2 fractions: squares above 85 %, stripes below 80 %"""
+
+
+def _plot_case2(fractions: list[list], path: Path, args) -> None:
+    """Histograms of the Case-2 fraction of every square and stripe point from noise,
+    one per c, with the paper's bound."""
+    import matplotlib as mpl
+
+    mpl.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.5), layout="constrained")
+    low = min([0.5, *(f[5] for f in fractions)])  # every point in a bin
+    bins = [low + (1 - low) * n / 50 for n in range(51)]
+    for ax, (kind, (bound, side)) in zip(axes, CASE2_BOUNDS.items(), strict=True):
+        for c in args.cs:
+            values = [f[5] for f in fractions if f[0] == c and f[4] == kind]
+            if values:
+                ax.hist(values, bins=bins, histtype="step", label=f"c = {c:g}")
+        ax.axvline(bound, color="k", linestyle="--", label=f"paper: {side} {bound:g}")
+        ax.set_xlabel("Case-2 fraction")
+        ax.set_title(f"{kind} from noise, every point and realization")
+        ax.legend(fontsize="small")
+    axes[0].set_ylabel("points")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 PARTS = {"grid": grid, "hysteresis": hysteresis, "stripes": stripes}
