@@ -35,6 +35,10 @@ fronts it measures: a tanh front of width w comes out 5 % narrower to 17 % wider
 w from 1.5 to 1 wavelength, and up to 50 % wider at w = 0.6 wavelengths, so widths
 below a wavelength are upper bounds."""
 
+CANDIDATES = 8
+"""int: the strongest modes of the square of the pattern that :func:`find_fronts`
+tries as twice the carrier (the harmonics, cross modes and side bands of squares)"""
+
 
 @dataclass(frozen=True)
 class Fronts:
@@ -99,7 +103,12 @@ def _carrier(alternating: np.ndarray, spacing: np.ndarray) -> tuple | None:
     Where the box holds both phases, the pattern's power splits into side bands about
     k, an odd number of the box's wave numbers dk on either side, so its dominant
     wave number lies within a few dk of |k|. The square of the pattern, which a change
-    of sign leaves alone, has its strongest mode there at 2k.
+    of sign leaves alone, has its strongest mode there at 2k. Squares of few
+    wavelengths in the box also put their cross mode k1 + k2 (|k1 + k2| = 1.41 |k|,
+    within 3.5 dk of 2|k| below six wavelengths) into that shell, stronger than 2 k1:
+    of the :data:`CANDIDATES` strongest modes q of the shell, the strongest counts
+    whose demodulation at q / 2 finds at least half the largest energy of any of them
+    (none at the cross mode's half).
     """
     spec = _spectrum(alternating, spacing)
     magnitude = _peak_shell(spec)[2]
@@ -109,10 +118,32 @@ def _carrier(alternating: np.ndarray, spacing: np.ndarray) -> tuple | None:
     power = np.abs(fft.rfft2(squared - squared.mean())) ** 2
     k0, k1 = wavevectors(alternating.shape, spacing, real=True)
     shell = np.abs(np.hypot(k0, k1) - 2 * magnitude) <= 3.5 * spec.dk
-    if not np.any(power[shell] > 0):
+    shell &= power > 0
+    if not np.any(shell):
         return None
-    index = np.unravel_index(np.argmax(np.where(shell, power, 0)), power.shape)
-    return float(k0[index]) / 2, float(k1[index]) / 2
+    order = np.argsort(-np.where(shell, power, 0), axis=None, kind="stable")
+    strongest = order[: min(CANDIDATES, np.count_nonzero(shell))]
+    candidates = np.column_stack([k0.ravel()[strongest], k1.ravel()[strongest]]) / 2
+    energy = _demodulated_energy(alternating, spacing, candidates)
+    k = candidates[np.argmax(energy >= energy.max() / 2)]  # the strongest of those
+    return float(k[0]), float(k[1])
+
+
+def _demodulated_energy(
+    alternating: np.ndarray, spacing: np.ndarray, carriers: np.ndarray
+) -> np.ndarray:
+    """The energy sum |a|^2 of the demodulation at each carrier (rows of
+    `carriers`), from the pattern's power spectrum P (Parseval): the Gaussian window
+    of :data:`DEMODULATION_WINDOW` wavelengths weighs the power at p by
+    exp(-s^2 |p - k|^2), s its standard deviation, a product over the two axes."""
+    power = np.abs(fft.fft2(alternating)) ** 2
+    d0, d1 = spacing
+    p0 = 2 * np.pi * fft.fftfreq(alternating.shape[0], d0)
+    p1 = 2 * np.pi * fft.fftfreq(alternating.shape[1], d1)
+    s2 = (DEMODULATION_WINDOW * 2 * np.pi / np.hypot(*carriers.T))[:, None] ** 2
+    w0 = np.exp(-s2 * (p0[None, :] - carriers[:, :1]) ** 2)
+    w1 = np.exp(-s2 * (p1[None, :] - carriers[:, 1:]) ** 2)
+    return np.einsum("ci,ij,cj->c", w0, power, w1)
 
 
 def find_fronts(first, second, *, axis: int = 0) -> Fronts:

@@ -51,6 +51,35 @@ def test_fronts_of_known_kinks(pattern, width):
     assert np.hypot(*fronts.wavevector) == pytest.approx(K)
 
 
+@pytest.mark.parametrize("wavelengths", [4, 5])
+@pytest.mark.parametrize("width", [0.0, 3.0, 6.4])
+def test_fronts_of_squares_of_few_wavelengths(wavelengths, width):
+    """Squares of four or five wavelengths across 64 (the kink study's box), whose
+    cross mode k1 + k2 lies near 2k: the carrier is k1 or k2, and the fronts of tanh
+    kinks at x = 10.3 and 42.7 are found within 0.3 of a cell (0.15 at five
+    wavelengths), those of a sharp kink (width 0, as :class:`~pdegran.scenes.KinkOf`
+    cuts them) at x = 0 and 32 within 1e-6; widths are upper bounds (the window)."""
+    g = pde.CartesianGrid([[0, 64], [0, 64]], 64, periodic=True)
+    x, y = g.cell_coords[..., 0], g.cell_coords[..., 1]
+    k = 2 * np.pi * wavelengths / 64
+    shape = np.cos(k * x) + np.cos(k * y)
+    if width:
+        where = [10.3, 42.7]
+        sign = np.tanh((x - where[0]) / width) * np.tanh((where[1] - x) / width)
+    else:
+        where, sign = [0.0, 32.0], np.where(x < 32, 1.0, -1.0)
+    fronts = find_fronts(
+        pde.ScalarField(g, 10 + 3 * shape * sign),
+        pde.ScalarField(g, 10 - 3 * shape * sign),
+    )
+    assert sorted(np.abs(fronts.wavevector)) == pytest.approx([0, k])
+    atol = 1e-6 if not width else 0.15 if wavelengths == 5 else 0.3
+    assert fronts.count == 2
+    for x0 in where:  # the nearest front, across the periodic box
+        assert np.abs((fronts.positions - x0 + 32) % 64 - 32).min() <= atol
+    assert np.all(fronts.widths >= width)
+
+
 def test_fronts_along_the_other_axis():
     """Fronts of constant y are found with axis=1, at the same places."""
     first, second = kink_pair("squares", 40.0, 100.0, 20.0)
