@@ -27,7 +27,7 @@ import numpy as np
 import pde
 
 from .. import paper
-from ..core.validation import check_finite_number
+from ..core.validation import check_finite_number, check_integer
 from ..initial import cut_patch, gaussian_bump, initial_state, periodic_distance
 from ..models.order_parameter import OrderParameterPDE
 from .registry import get_scene
@@ -95,40 +95,62 @@ class FinalStateOf:
 
 def _check_axis(axis: int) -> None:
     """Refuse an axis of a 2-D grid other than 0 or 1."""
-    if axis not in (0, 1):
+    if isinstance(axis, bool) or axis not in (0, 1):
         msg = f"axis must be 0 or 1, not {axis!r}"
         raise ValueError(msg)
 
 
 @dataclass(frozen=True)
 class PlaneWave:
-    """Straight stripes on the paper's noisy layer: a cosine along one axis.
+    """Straight stripes or squares on the paper's noisy layer: a cosine along one
+    axis, or one along each of two.
 
-    Seeding a stripe-forming condition with it gives straight stripes at a chosen
-    wavelength, where noise gives a labyrinth.
+    Seeding a stripe-forming condition with a cosine along one axis gives straight
+    stripes at a chosen wavelength, where noise gives a labyrinth; cosines along
+    both axes (``axis=(0, 1)``) seed a square lattice the same way. Each cosine has
+    an integer number of wavelengths across the box, so the mass is the layer's.
     """
 
     amplitude: float
-    """float: amplitude of the cosine"""
+    """float: amplitude of each cosine"""
     wavelengths: int
-    """int: how many wavelengths fit across the box along `axis`"""
-    axis: int = 0
-    """int: the axis along which the density varies (stripes run along the other)"""
+    """int: how many wavelengths fit across the box along each of `axis`"""
+    axis: int | tuple[int, ...] = 0
+    """int or tuple: the axis along which the density varies (stripes run along the
+    other), or the axes (0, 1): a square lattice"""
     mean: float = paper.MEAN_DENSITY
     """float: mean density sigma_0"""
     noise: float = paper.NOISE
     """float: half-width of the uniform deviations"""
 
     def __post_init__(self) -> None:
-        _check_axis(self.axis)
+        if not isinstance(self.axis, int):  # a list or a tuple of axes
+            axes = tuple(self.axis) if isinstance(self.axis, tuple | list) else ()
+            if sorted(axes) != [0, 1]:
+                msg = f"axis must be 0, 1 or (0, 1), not {self.axis!r}"
+                raise ValueError(msg)
+            object.__setattr__(self, "axis", axes)
+        else:
+            _check_axis(self.axis)
+        check_finite_number(self.amplitude, "amplitude", minimum=0)
+        wavelengths = check_integer(self.wavelengths, "wavelengths", minimum=1)
+        object.__setattr__(self, "wavelengths", wavelengths)
+        _check_layer(self.mean, self.noise)
+
+    @property
+    def axes(self) -> tuple[int, ...]:
+        """tuple: the axes along which the density varies"""
+        return (self.axis,) if isinstance(self.axis, int) else self.axis
 
     def make(self, grid: pde.CartesianGrid, seed: int) -> ScalarField:
         """The density on `grid` for this seed."""
-        layer = initial_state(grid, mean=self.mean, noise=self.noise, seed=seed)
-        low, high = grid.axes_bounds[self.axis]
-        x = grid.cell_coords[..., self.axis] - low
-        wave = self.amplitude * np.cos(2 * np.pi * self.wavelengths * x / (high - low))
-        return pde.ScalarField(grid, layer.data + wave, label="density")
+        data = _layer(grid, self.mean, self.noise, seed)
+        for axis in self.axes:
+            low, high = grid.axes_bounds[axis]
+            x = grid.cell_coords[..., axis] - low
+            phase = 2 * np.pi * self.wavelengths * x / (high - low)
+            data = data + self.amplitude * np.cos(phase)
+        return pde.ScalarField(grid, data, label="density")
 
 
 @dataclass(frozen=True)
