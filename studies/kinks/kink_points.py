@@ -3,8 +3,11 @@
 A point is the ``kink`` scene at another condition: straight stripes grown at
 (alpha, eps) from a plane wave (its source scene, 200 collisions) cut into two domains
 of opposite phase (:class:`~pdegran.scenes.KinkOf`), then run at the same condition
-with the kink tracker. Every task is a plain function of plain values, which Dask
-workers import from this module (``run.py`` imports it by name).
+with the kink tracker. A point of squares is the same with a square lattice for the
+source (cosines along both axes, four or five wavelengths across the box) and the
+pattern classified along the run too: kinks of squares end where the squares turn
+into stripes. Every task is a plain function of plain values, which Dask workers
+import from this module (``run.py`` imports it by name).
 """
 
 from __future__ import annotations
@@ -14,8 +17,8 @@ import dataclasses
 import numpy as np
 
 from pdegran.analysis import classify
-from pdegran.scenes import get_scene
-from pdegran.trackers import KinkTracker
+from pdegran.scenes import FinalStateOf, PlaneWave, get_scene
+from pdegran.trackers import KinkTracker, PatternTracker
 
 LENGTH = 64
 """int: side of the kink scene's box (its fronts start at 0 and 32)"""
@@ -26,8 +29,12 @@ MEET = 12.8
 JUMP = MEET / 2
 """float: a front that moves farther between two records is not followed on (another
 front took its place)"""
+LOOKS = 10
+"""int: collisions between two classifications of a run of squares"""
 FATES = (
     "no stripes",
+    "no squares",
+    "turned into stripes",
     "stay",
     "drift",
     "annihilate (met)",
@@ -35,13 +42,23 @@ FATES = (
     "broke up",
     "faded",
 )
-"""tuple: what the two kinks do"""
+"""tuple: what the two kinks do (no squares: the square lattice did not grow squares
+in the source; turned into stripes: the squares became stripes while the kinks were
+followed)"""
 
 
-def scene_at(alpha: float, epsilon: float, seed: int, steps: int):
-    """The kink scene at (alpha, eps): its source's stripes grown there too."""
+def scene_at(
+    alpha: float, epsilon: float, seed: int, steps: int, *, squares: int | None = None
+):
+    """The kink scene at (alpha, eps): its source's stripes grown there too, or
+    squares from a square lattice of `squares` wavelengths across the box."""
     scene = get_scene("kink")
     source = scene.initial.source.with_overrides(alpha=alpha, epsilon=epsilon)
+    if squares is not None:
+        lattice = PlaneWave(0.5, squares, axis=(0, 1))
+        source = dataclasses.replace(
+            source, name="square-lattice", initial=lattice, expected="squares"
+        )
     scene = scene.with_overrides(alpha=alpha, epsilon=epsilon, seed=seed, steps=steps)
     return dataclasses.replace(
         scene, initial=dataclasses.replace(scene.initial, source=source)
@@ -96,7 +113,14 @@ def fate(tracks: np.ndarray, data: dict, speed: float) -> str:
     return "annihilate (in place)"
 
 
-def run_point(alpha: float, epsilon: float, seed: int, steps: int, every: int):
+def run_point(
+    alpha: float,
+    epsilon: float,
+    seed: int,
+    steps: int,
+    every: int,
+    squares: int | None = None,
+):
     """Run the kink scene at (alpha, eps) and follow its two fronts.
 
     Args:
@@ -105,16 +129,23 @@ def run_point(alpha: float, epsilon: float, seed: int, steps: int, every: int):
         seed (int): Noise seed of the source's layer
         steps (int): Collisions to run the kinks
         every (int): Collisions between the tracker's looks
+        squares (int, optional): Kinks of squares, from a square lattice of this many
+            wavelengths across the box (None: of stripes)
 
     Returns:
         dict: ``{"record": ...}``: the kinds of the first and the last state and the
-        tracker's series (see :func:`summarize` for what they did)
+        tracker's series (see :func:`summarize` for what they did); for squares also
+        the kind and wavelength of the source's state before the cut, the kind found
+        every :data:`LOOKS` collisions and the final wavelength
     """
-    scene = scene_at(alpha, epsilon, seed, steps)
+    scene = scene_at(alpha, epsilon, seed, steps, squares=squares)
     state, eq = scene.create()
     start_kind = classify(state).kind
     tracker = KinkTracker(interrupts=every)
-    final = eq.solve(state, t_range=steps, tracker=[tracker])
+    trackers = [tracker]
+    if squares is not None:
+        trackers.append(PatternTracker(interrupts=LOOKS))
+    final = eq.solve(state, t_range=steps, tracker=trackers)
     data = tracker.to_dict()
     record = {
         "alpha": alpha,
@@ -129,7 +160,32 @@ def run_point(alpha: float, epsilon: float, seed: int, steps: int, every: int):
         "widths": [[float(w) for w in ws] for ws in data["widths"]],
         "amplitude": [float(a) for a in data["amplitude"]],
     }
+    if squares is not None:
+        record |= _squares_record(scene, trackers[1], classify(final).wavelength)
     return {"record": record}
+
+
+def _squares_record(scene, pattern: PatternTracker, final_wavelength: float) -> dict:
+    """What a run of squares keeps besides the fronts: the source's own state (the
+    same run as :class:`~pdegran.scenes.KinkOf` cuts), classified before the cut,
+    the kinds along the run and the final wavelength."""
+    source = scene.initial.source
+    uncut = classify(FinalStateOf(source).make(scene.make_grid(), scene.seed))
+    data = pattern.to_dict()
+    return {
+        "pattern": "squares",
+        "wavelengths": int(source.initial.wavelengths),
+        "source_kind": uncut.kind,
+        "source_wavelength": _finite(uncut.wavelength),
+        "kind_time": [float(t) for t in data["time"]],
+        "kinds": list(data["kind"]),
+        "final_wavelength": _finite(final_wavelength),
+    }
+
+
+def _finite(value: float) -> float | None:
+    """A number for the record's JSON (None for the wavelength of a flat state)."""
+    return float(value) if np.isfinite(value) else None
 
 
 def summarize(record: dict) -> dict:
@@ -140,8 +196,46 @@ def summarize(record: dict) -> dict:
         front's position while both are followed, cells per collision; None with
         fewer than three records), ``speed`` (the mean of their magnitudes),
         ``lifetime`` (the time of the first record without them, None if they last)
-        ``fate`` and ``width`` (the mean of the first record's widths)
+        ``fate``, ``width`` (the mean of the first record's widths) and ``formed``
+        (whether the source grew the pattern: the domains are of it)
     """
+    if record.get("pattern") == "squares":
+        return _summarize_squares(record)
+    return _summarize_fronts(record) | {"formed": record["start_kind"] == "stripes"}
+
+
+SUMMARY = ("tracks", "velocities", "speed", "lifetime", "fate", "width")
+"""tuple: what :func:`summarize` adds to a record (with ``formed``)"""
+
+
+def _summarize_squares(record: dict) -> dict:
+    """:func:`summarize` for kinks of squares: the fronts followed until the first
+    look that finds stripes; turned into stripes where they were still followed then
+    (their lifetime: that look's time)."""
+    change = next(
+        (t for t, k in zip(record["kind_time"], record["kinds"], strict=True)
+         if k == "stripes"),
+        None,
+    )  # fmt: skip
+    times = record["time"]
+    n = len(times) if change is None else int(np.searchsorted(times, change))
+    if n:
+        series = ("time", "count", "positions", "widths", "amplitude")
+        summary = _summarize_fronts(record | {key: record[key][:n] for key in series})
+    else:  # stripes at the first look: no record of fronts between squares
+        summary = dict.fromkeys(SUMMARY) | {"tracks": np.zeros((0, 2))}
+        summary["velocities"] = [None, None]
+    summary = record | {key: summary[key] for key in SUMMARY}
+    formed = record["source_kind"] == "squares"
+    if not formed:
+        summary["fate"] = "no squares"
+    elif change is not None and summary["lifetime"] is None:
+        summary |= {"fate": "turned into stripes", "lifetime": float(change)}
+    return summary | {"formed": formed}
+
+
+def _summarize_fronts(record: dict) -> dict:
+    """The fronts' part of :func:`summarize`."""
     times = np.asarray(record["time"], dtype=float)
     tracks = unwrap(record["positions"], (0.0, LENGTH / 2))
     amplitude = np.asarray(record["amplitude"])
