@@ -1,5 +1,6 @@
 """The kink study (``studies/kinks``): following two fronts across the periodic box,
-their fates, and the script end to end on a tiny range, with its resumption.
+their fates, and the script end to end on a tiny range, with its resumption; the
+kinks of squares the same way.
 
 The study's modules are not imported here: each test runs its code in the study's
 folder (``python -c``), where they import by name as the script imports them.
@@ -64,6 +65,47 @@ def test_tracks_fates_and_scene(study_python):
     study_python("kinks", code)
 
 
+def test_kinks_of_squares_end_where_squares_turn_into_stripes(study_python):
+    """A run of squares is followed until the first look that finds stripes (turned
+    into stripes, if both fronts were still followed then), is no squares where the
+    source grew none, and has the stripes' fates otherwise; a tiny point runs."""
+    code = """
+    import numpy as np
+
+    import kink_points as kp
+
+    record = {"time": [0.0, 2.0, 4.0, 6.0], "count": [2] * 4,
+              "positions": [[0.0, 32.0]] * 4, "widths": [[8.0, 8.0]] * 4,
+              "amplitude": [2.0] * 4, "start_kind": "disordered",
+              "pattern": "squares", "source_kind": "squares",
+              "kind_time": [0.0, 4.0], "kinds": ["disordered", "squares"]}  # fmt: skip
+    assert kp.summarize(record)["fate"] == "stay"
+    changed = kp.summarize(record | {"kinds": ["squares", "stripes"]})
+    assert (changed["fate"], changed["lifetime"]) == ("turned into stripes", 4.0)
+    assert changed["formed"] and len(changed["tracks"]) == 2  # the records before
+    at_once = kp.summarize(record | {"kinds": ["stripes", "stripes"]})
+    assert (at_once["fate"], at_once["lifetime"]) == ("turned into stripes", 0.0)
+    lost = kp.summarize(record | {
+        "count": [2, 2, 0, 0], "positions": [[0.0, 32.0]] * 2 + [[]] * 2,
+        "kind_time": [0.0, 6.0], "kinds": ["squares", "stripes"]})  # fmt: skip
+    assert (lost["fate"], lost["lifetime"]) == ("annihilate (in place)", 4.0)
+    none = kp.summarize(record | {"source_kind": "flat"})
+    assert (none["fate"], none["formed"]) == ("no squares", False)
+
+    scene = kp.scene_at(3.0, -3.0, 1, 20, squares=4)
+    lattice = scene.initial.source.initial
+    assert (lattice.axes, lattice.wavelengths) == ((0, 1), 4)
+    point = kp.run_point(3.0, -3.0, 0, 10, 2, 4)["record"]
+    assert (point["pattern"], point["wavelengths"]) == ("squares", 4)
+    assert point["source_kind"] == "squares"
+    assert abs(point["source_wavelength"] - 16) < 0.5  # the lattice's, grown
+    assert point["kind_time"] == [0.0, 10.0]
+    np.testing.assert_allclose(point["positions"][0], [1.0, 31.0], atol=1.5)
+    assert kp.summarize(point)["fate"] in kp.FATES
+    """
+    study_python("kinks", code)
+
+
 ARGV = ["--alphas", "8", "--epsilons", "1", "3", "--seeds", "1", "--steps", "40"]
 
 
@@ -92,3 +134,24 @@ def test_study_end_to_end_and_resume(run_study, tree, tmp_path):
         assert after[path][0] == content, path
         if path.startswith("work"):
             assert after[path][1] == mtime
+
+
+@pytest.mark.slow
+def test_squares_end_to_end(run_study, tmp_path):
+    """Kinks of squares from the command line, tiny: a lattice of four wavelengths at
+    alpha 3, eps -3 (squares) and +1 (the source decays: no squares), into their own
+    files beside the stripes' names."""
+    out, work = tmp_path / "out", tmp_path / "work"
+    argv = ["--pattern", "squares", "--wavelengths", "4", "--alphas", "3"]
+    argv += ["--epsilons", "-3", "1", "--seeds", "1", "--steps", "20"]
+    run_study("kinks", *argv, "--out", out, "--work", work, "--workers", "2")
+    assert sorted(p.name for p in out.iterdir()) == [
+        "kink_squares.png", "kinks_squares.csv", "kinks_squares.json"]  # fmt: skip
+    with open(out / "kinks_squares.csv") as file:
+        rows = {float(r["epsilon"]): r for r in csv.DictReader(file)}
+    assert rows[1.0]["fate"] == "no squares"
+    assert rows[-3.0]["source_kind"] == "squares"
+    assert rows[-3.0]["fate"] in {"stay", "drift", "turned into stripes"}
+    summary = json.loads((out / "kinks_squares.json").read_text())
+    assert summary["settings"]["pattern"] == "squares"
+    assert summary["settings"]["wavelengths"] == [4]
