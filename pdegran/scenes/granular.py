@@ -409,6 +409,45 @@ register_scene(
     )
 )
 
+SQUARE_LATTICE = GranularScene(
+    name="square-lattice",
+    figure="",
+    shows="squares grown from a square lattice",
+    description=(
+        "squares at alpha 3, eps -3 grown for 200 collisions from cosines of four "
+        "wavelengths along both axes of 64 (16, near the squares' own 14.2): a "
+        "regular lattice, so that two domains of it meet at straight kinks (the "
+        "source of the kink-squares scene)"
+    ),
+    conditions=(Condition(alpha=3, epsilon=-3),),
+    steps=200,
+    size=64,
+    initial=PlaneWave(amplitude=0.5, wavelengths=4, axis=(0, 1)),
+    expected="squares",
+)
+register_scene(
+    GranularScene(
+        name="kink-squares",
+        figure="Sec. I",
+        shows="square domains of opposite phase meeting at kinks",
+        description=(
+            "two domains of f/2 squares (alpha 3, eps -3, a lattice of four "
+            "wavelengths across 64) in opposite phase, shifted by half a wavelength "
+            "along both axes, meeting at two straight fronts (in the middle and at "
+            "the edge of the periodic box), followed by the kink tracker; after 30 "
+            "collisions both fronts are within 0.9 of a cell of where they start "
+            "(x = 1.0 and 30.9) for 5 of 5 seeds, after 40 for 3 of 5; by 50 to 60 "
+            "the squares turn into stripes (studies/kinks; from five wavelengths the "
+            "kinks are gone within 8 collisions); 64^2"
+        ),
+        conditions=(Condition(alpha=3, epsilon=-3),),
+        steps=30,
+        size=64,
+        initial=KinkOf(SQUARE_LATTICE, axis=0),
+        expected="squares",
+        trackers=("kink",),
+    )
+)
 
 # Walls and containers (issue 19): the paper's R and D t_d; what each shows and for
 # how many of seeds 0 to 4 was measured with studies/walls/scenes.py

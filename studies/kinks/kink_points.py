@@ -3,11 +3,11 @@
 A point is the ``kink`` scene at another condition: straight stripes grown at
 (alpha, eps) from a plane wave (its source scene, 200 collisions) cut into two domains
 of opposite phase (:class:`~pdegran.scenes.KinkOf`), then run at the same condition
-with the kink tracker. A point of squares is the same with a square lattice for the
-source (cosines along both axes, four or five wavelengths across the box) and the
-pattern classified along the run too: kinks of squares end where the squares turn
-into stripes. Every task is a plain function of plain values, which Dask workers
-import from this module (``run.py`` imports it by name).
+with the kink tracker. A point of squares is the ``kink-squares`` scene the same
+way, its source a square lattice (cosines along both axes, four or five wavelengths
+across the box), and the pattern classified along the run too: kinks of squares end
+where the squares turn into stripes. Every task is a plain function of plain values,
+which Dask workers import from this module (``run.py`` imports it by name).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import dataclasses
 import numpy as np
 
 from pdegran.analysis import classify
-from pdegran.scenes import FinalStateOf, PlaneWave, get_scene
+from pdegran.scenes import FinalStateOf, get_scene
 from pdegran.trackers import KinkTracker, PatternTracker
 
 LENGTH = 64
@@ -50,15 +50,13 @@ followed)"""
 def scene_at(
     alpha: float, epsilon: float, seed: int, steps: int, *, squares: int | None = None
 ):
-    """The kink scene at (alpha, eps): its source's stripes grown there too, or
-    squares from a square lattice of `squares` wavelengths across the box."""
-    scene = get_scene("kink")
+    """The kink scene at (alpha, eps): its source's stripes grown there too; or the
+    kink-squares scene, its square lattice of `squares` wavelengths across the box."""
+    scene = get_scene("kink" if squares is None else "kink-squares")
     source = scene.initial.source.with_overrides(alpha=alpha, epsilon=epsilon)
     if squares is not None:
-        lattice = PlaneWave(0.5, squares, axis=(0, 1))
-        source = dataclasses.replace(
-            source, name="square-lattice", initial=lattice, expected="squares"
-        )
+        lattice = dataclasses.replace(source.initial, wavelengths=squares)
+        source = dataclasses.replace(source, initial=lattice)
     scene = scene.with_overrides(alpha=alpha, epsilon=epsilon, seed=seed, steps=steps)
     return dataclasses.replace(
         scene, initial=dataclasses.replace(scene.initial, source=source)
