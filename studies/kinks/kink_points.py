@@ -229,7 +229,18 @@ def _summarize_squares(record: dict) -> dict:
         summary["fate"] = "no squares"
     elif change is not None and summary["lifetime"] is None:
         summary |= {"fate": "turned into stripes", "lifetime": float(change)}
-    return summary | {"formed": formed}
+    return summary | {"formed": formed} | _last_fronts(record)
+
+
+def _last_fronts(record: dict) -> dict:
+    """The fronts of the last record, followed or not: ``final_fronts`` (their
+    number) and ``final_gap`` (the distance of two across the periodic box)."""
+    last = record["positions"][-1] if record["positions"] else []
+    gap = None
+    if len(last) == 2:
+        gap = abs(last[1] - last[0])
+        gap = float(min(gap, LENGTH - gap))
+    return {"final_fronts": len(last), "final_gap": gap}
 
 
 def _summarize_fronts(record: dict) -> dict:

@@ -58,7 +58,7 @@ HERE = Path(__file__).resolve().parent
 COLUMNS = ["alpha", "epsilon", "seed", "fate", "speed", "velocity_0", "velocity_32"]
 COLUMNS += ["lifetime", "width", "start_kind", "final_kind"]
 SQUARE_COLUMNS = ["wavelengths", *COLUMNS, "source_kind", "source_wavelength"]
-SQUARE_COLUMNS += ["final_wavelength"]
+SQUARE_COLUMNS += ["final_wavelength", "final_fronts", "final_gap"]
 DEFAULTS = {  # alphas, epsilons: where each pattern forms (Fig. 4; squares at eps < 0)
     "stripes": ([2, 3, 4, 6, 8, 11, 15, 20], [-3, -2, -1, 0, 1, 2, 3]),
     "squares": ([1.5, 2, 3, 4, 6, 8], [-3, -2, -1, 0, 1]),

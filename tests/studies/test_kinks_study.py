@@ -80,6 +80,8 @@ def test_kinks_of_squares_end_where_squares_turn_into_stripes(study_python):
               "pattern": "squares", "source_kind": "squares",
               "kind_time": [0.0, 4.0], "kinds": ["disordered", "squares"]}  # fmt: skip
     assert kp.summarize(record)["fate"] == "stay"
+    last = kp.summarize(record | {"positions": [[0.0, 32.0]] * 3 + [[5.0, 60.0]]})
+    assert (last["final_fronts"], last["final_gap"]) == (2, 9.0)
     changed = kp.summarize(record | {"kinds": ["squares", "stripes"]})
     assert (changed["fate"], changed["lifetime"]) == ("turned into stripes", 4.0)
     assert changed["formed"] and len(changed["tracks"]) == 2  # the records before
