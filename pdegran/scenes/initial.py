@@ -124,14 +124,19 @@ class PlaneWave:
     """float: half-width of the uniform deviations"""
 
     def __post_init__(self) -> None:
-        if not isinstance(self.axis, int):  # a list or a tuple of axes
-            axes = tuple(self.axis) if isinstance(self.axis, tuple | list) else ()
-            if sorted(axes) != [0, 1]:
+        if isinstance(self.axis, tuple | list):  # both axes, in either order
+            axes = tuple(self.axis)
+            if (
+                len(axes) != 2
+                or any(isinstance(a, bool) for a in axes)
+                or set(axes) != {0, 1}
+            ):
                 msg = f"axis must be 0, 1 or (0, 1), not {self.axis!r}"
                 raise ValueError(msg)
-            object.__setattr__(self, "axis", axes)
+            object.__setattr__(self, "axis", tuple(int(a) for a in axes))
         else:
             _check_axis(self.axis)
+            object.__setattr__(self, "axis", int(self.axis))
         check_finite_number(self.amplitude, "amplitude", minimum=0)
         wavelengths = check_integer(self.wavelengths, "wavelengths", minimum=1)
         object.__setattr__(self, "wavelengths", wavelengths)

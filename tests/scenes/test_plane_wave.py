@@ -57,6 +57,7 @@ def test_squares_are_the_sum_of_the_two_stripes(grid):
     assert PlaneWave(0.3, 4, axis=[1, 0]).axes == (1, 0)
     assert squares.axes == (0, 1)
     assert PlaneWave(0.3, 4, axis=1).axes == (1,)
+    assert PlaneWave(0.3, 4, axis=np.int64(1)).axes == (1,)  # any whole number
     layer = NoisyFlat().make(grid, seed=0).data
     stripes = [
         PlaneWave(0.3, 4, axis=a).make(grid, seed=0).data - layer for a in (0, 1)
@@ -73,7 +74,9 @@ def test_squares_are_the_sum_of_the_two_stripes(grid):
         ({"axis": True}, "axis must be 0 or 1"),
         ({"axis": (0, 0)}, r"axis must be 0, 1 or \(0, 1\)"),
         ({"axis": (0, 1, 1)}, r"axis must be 0, 1 or \(0, 1\)"),
-        ({"axis": "01"}, r"axis must be 0, 1 or \(0, 1\)"),
+        ({"axis": "01"}, "axis must be 0 or 1"),
+        ({"axis": (0, True)}, r"axis must be 0, 1 or \(0, 1\)"),
+        ({"axis": (0, "y")}, r"axis must be 0, 1 or \(0, 1\)"),
         ({"wavelengths": 2.5}, "wavelengths must be an integer >= 1"),
         ({"wavelengths": 0}, "wavelengths must be an integer >= 1"),
         ({"amplitude": -0.1}, "amplitude must be >= 0"),
