@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import LightSource
 
-from .core.io import atomic_file
+from .core.io import atomic_file, atomic_path
 from .ffmpeg import matplotlib_ffmpeg
 
 if TYPE_CHECKING:
@@ -31,6 +31,25 @@ def _extent(field: ScalarField) -> list[float]:
 
 OUTSIDE_COLOUR = "#b8c4d6"
 """str: the colour of the cells outside a container in the pictures"""
+
+
+def _shadow_image(
+    ax: mpl.axes.Axes, field: ScalarField, inside: np.ndarray | None
+) -> mpl.image.AxesImage:
+    """A field as a gray-scale image, white = high, the outside in OUTSIDE_COLOUR."""
+    cmap = plt.get_cmap("gray").with_extremes(bad=OUTSIDE_COLOUR)
+    # py-pde stores data[x, y]; images have rows of constant y
+    image = ax.imshow(
+        _masked(field, inside).T, cmap=cmap, origin="lower", extent=_extent(field)
+    )
+    ax.set_xticks([])
+    ax.set_yticks([])
+    return image
+
+
+def _masked(field: ScalarField, inside: np.ndarray | None) -> np.ndarray:
+    """The field's data, masked outside the container (the colour scale ignores it)."""
+    return field.data if inside is None else np.ma.masked_where(~inside, field.data)
 
 
 def shadowgraph(
@@ -53,7 +72,6 @@ def shadowgraph(
     Returns:
         :class:`matplotlib.figure.Figure`: the figure (closed when it was saved)
     """
-    cmap = plt.get_cmap("gray").with_extremes(bad=OUTSIDE_COLOUR)
     fig, axes = plt.subplots(
         1,
         len(fields),
@@ -62,11 +80,7 @@ def shadowgraph(
         layout="constrained",
     )
     for i, (ax, field) in enumerate(zip(axes[0], fields, strict=True)):
-        # py-pde stores data[x, y]; images have rows of constant y
-        data = field.data if inside is None else np.ma.masked_where(~inside, field.data)
-        ax.imshow(data.T, cmap=cmap, origin="lower", extent=_extent(field))
-        ax.set_xticks([])
-        ax.set_yticks([])
+        _shadow_image(ax, field, inside)
         if titles is not None:
             ax.set_title(titles[i])
     return _finish(fig, filename)
@@ -145,8 +159,14 @@ def movie(
     *,
     framerate: float = 10,
     progress: bool = False,
+    inside: np.ndarray | None = None,
 ) -> None:
-    """Write an MP4 of the densities in `storage` through py-pde's movie writer.
+    """Write an MP4 of the densities in `storage`, each frame drawn as
+    :func:`shadowgraph` draws a still, through py-pde's movie writer.
+
+    The frames go to :class:`pde.visualization.movies.Movie` (matplotlib's ffmpeg
+    writer, with the ffmpeg of :func:`~pdegran.ffmpeg.matplotlib_ffmpeg`); the file
+    appears complete or not at all.
 
     Args:
         storage (:class:`~pde.storage.base.StorageBase`): Frames, e.g. one phase of a
@@ -155,14 +175,30 @@ def movie(
         filename (str or :class:`~pathlib.Path`): Where to write the movie
         framerate (float): Frames per second
         progress (bool): Whether to show a progress bar
+        inside (:class:`~numpy.ndarray`, optional): A container's mask: the cells
+            outside are drawn in :data:`OUTSIDE_COLOUR` and left out of each frame's
+            gray scale
     """
-    from pde.visualization import movie as pde_movie
+    from pde.tools.output import display_progress
+    from pde.visualization.movies import Movie
 
     matplotlib_ffmpeg()
-    pde_movie(
-        storage,
-        str(filename),
-        progress=progress,
-        plot_args={"cmap": "gray", "colorbar": False},
-        movie_args={"framerate": framerate},
-    )
+    frames = display_progress(storage.items(), total=len(storage), enabled=progress)
+    fig, ax = plt.subplots(figsize=(4, 4), layout="constrained")
+    image = None
+    try:
+        with (
+            atomic_path(filename) as partial,
+            Movie(str(partial), framerate=framerate) as writer,
+        ):
+            for t, field in frames:
+                if image is None:
+                    image = _shadow_image(ax, field, inside)
+                else:  # each frame's gray scale spans its own range, as a still's
+                    image.set_data(_masked(field, inside).T)
+                    image.autoscale()
+                ax.set_title(f"t = {t:g}")
+                writer.add_figure(fig)
+    finally:
+        plt.close(fig)
+    _logger.info("Wrote %s", filename)

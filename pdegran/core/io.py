@@ -87,6 +87,21 @@ def write_error(err: BaseException, path: str | Path) -> WriteError:
 
 
 @contextlib.contextmanager
+def _replacing(path: Path, partial: Path) -> Iterator[Path]:
+    """`partial`, which replaces `path` when the block ends without error (and is
+    removed when it raises, leaving `path` as it was)."""
+    try:
+        yield partial
+        os.replace(partial, path)
+    except WriteError:
+        raise
+    except OSError as err:
+        raise write_error(err, path) from err
+    finally:
+        partial.unlink(missing_ok=True)
+
+
+@contextlib.contextmanager
 def atomic_file(path: str | Path) -> Iterator[IO[bytes]]:
     """A binary file whose content replaces `path` when the block ends without error.
 
@@ -98,16 +113,29 @@ def atomic_file(path: str | Path) -> Iterator[IO[bytes]]:
     """
     path = Path(path)
     partial = path.with_name(f".{path.name}.{os.getpid()}.partial")
-    try:
-        with partial.open("wb") as file:
-            yield file
-        os.replace(partial, path)
-    except WriteError:
-        raise
-    except OSError as err:
-        raise write_error(err, path) from err
-    finally:
-        partial.unlink(missing_ok=True)
+    with _replacing(path, partial), partial.open("wb") as file:
+        yield file
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | Path) -> Iterator[Path]:
+    """A path for another program to write `path` at, replacing it when the block
+    ends without error.
+
+    The path keeps the suffix of `path`, by which programs such as ffmpeg choose the
+    format.
+
+    Args:
+        path (str or :class:`~pathlib.Path`): The file to write
+
+    Yields:
+        :class:`~pathlib.Path`: where to write; if the block raises, `path` is left
+        as it was
+    """
+    path = Path(path)
+    partial = path.with_name(f".{path.stem}.{os.getpid()}.partial{path.suffix}")
+    with _replacing(path, partial):
+        yield partial
 
 
 def write_atomic(path: str | Path, data: bytes | str) -> None:
@@ -318,6 +346,7 @@ __all__ = [
     "WriteError",
     "array_digest",
     "atomic_file",
+    "atomic_path",
     "csv_table",
     "json_digest",
     "json_native",

@@ -233,7 +233,7 @@ class _SceneRun:
         perspective(fields, filename=out / "perspective.png", **pictures)
         if self.frames is not None:
             phase = scene.steps % 2 if scene.discrete_time else 0
-            movie(self.frames.storages[phase], out / MOVIE)
+            movie(self.frames.storages[phase], out / MOVIE, inside=inside)
         for tracker in self.extra:
             if isinstance(tracker, TrackedSeries):
                 tracker.to_file(out / f"{tracker.name}.json")
