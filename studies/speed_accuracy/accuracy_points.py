@@ -9,6 +9,12 @@ once per grid and substep count (10-25 s), and the points of one choice share th
 The grids all cover the same periodic box [0, L)^2 with their points at ``i * dx``
 (py-pde's cells are centred there when the box is shifted by dx / 2), so a coarse
 grid's points are points of every finer grid and fields compare point by point.
+
+In a :class:`Domain` with walls or a container the grids cover [0, L]^2 (the walls at
+0 and L, the circular cell centred at L / 2 with radius L / 2 on every grid), with
+cells centred at ``(i + 1/2) dx``: a coarse cell's centre is the common corner of the
+four central cells of its block on a finer grid (an even number of them per side), and
+fields compare there (:meth:`Domain.coarsen`), inside the container only.
 """
 
 from __future__ import annotations
@@ -24,6 +30,12 @@ import pde
 
 import pdegran
 from pdegran.analysis import classify, dominant_wavelength
+from pdegran.core.validation import (
+    WALLS,
+    check_container,
+    check_container_spec,
+    check_walls,
+)
 from pdegran.models.granular import flat_growth_factors, flat_onset
 from pdegran.models.granular.stability import disc_transform
 from pdegran.sweeps import SweepSpec, run_point
@@ -87,25 +99,136 @@ class Choice:
         return asdict(self)
 
 
-def make_grid(size: int) -> pde.CartesianGrid:
-    """The periodic box of side L with its points at ``i * dx``."""
-    dx = LENGTH / size
-    bounds = [-dx / 2, LENGTH - dx / 2]
-    return pde.CartesianGrid([bounds, bounds], size, periodic=True)
+@dataclass(frozen=True)
+class Domain:
+    """Where every point of a study is computed: the grid's walls and a container."""
+
+    walls: str = "periodic"
+    """str: "periodic", "box" or "channel" (:data:`pdegran.core.validation.WALLS`)"""
+    container: str | None = None
+    """str: the model's container ("circle") or None"""
+
+    def __post_init__(self):
+        check_walls(self.walls)
+        check_container_spec(self.container)
+
+    @property
+    def periodic(self) -> bool:
+        """bool: the periodic box without a container (the points at ``i * dx``)"""
+        return self.walls == "periodic" and self.container is None
+
+    @property
+    def name(self) -> str:
+        """str: e.g. ``periodic``, ``box``, ``circle`` (a circle in a box)"""
+        if self.container is None:
+            return self.walls
+        return (
+            self.container if self.walls == "box" else f"{self.walls}-{self.container}"
+        )
+
+    @property
+    def exact(self) -> str:
+        """str: the exact second stage (the continuum's, or the container's)"""
+        return "spectral" if self.container is None else "container-exact"
+
+    @property
+    def stencil_exact(self) -> str:
+        """str: the 5-point Laplacian applied exactly (the steppers' reference)"""
+        return "spectral-fd" if self.container is None else "container-exact"
+
+    @property
+    def steppers(self) -> tuple[str, ...]:
+        """tuple: the time steppers the domain admits"""
+        if self.container is None:
+            return ("euler", "runge-kutta", "implicit", "crank-nicolson")
+        return ("container-explicit",)
+
+    @property
+    def reference(self) -> Choice:
+        """Choice: the continuum reference (on the finest grid)"""
+        return Choice(disc="area", method=self.exact)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    def grid(self, size: int) -> pde.CartesianGrid:
+        """The square of side L on `size` points per side."""
+        if self.periodic:
+            dx = LENGTH / size
+            bounds = [-dx / 2, LENGTH - dx / 2]
+            return pde.CartesianGrid([bounds, bounds], size, periodic=True)
+        periodic = list(WALLS[self.walls])
+        return pde.CartesianGrid([[0, LENGTH], [0, LENGTH]], size, periodic=periodic)
+
+    def inside(self, size: int) -> np.ndarray | None:
+        """The container's mask on the grid of `size` (None without one)."""
+        return check_container(self.container, self.grid(size))
+
+    def coarsen(self, data: np.ndarray, size: int) -> np.ndarray:
+        """Finer `data` at the points of the grid of `size`.
+
+        Periodic: the points themselves; else each coarse cell's centre: the finer
+        cell there, or the mean of the four around it (second order in the finer dx).
+        """
+        stride = data.shape[0] // size
+        if self.periodic or stride == 1:
+            return data[::stride, ::stride]
+        half = stride // 2
+        if stride % 2:  # a finer cell is centred there
+            return data[half::stride, half::stride]
+        blocks = [
+            data[i::stride, j::stride]
+            for i in (half - 1, half)
+            for j in (half - 1, half)
+        ]
+        return sum(blocks) / 4
+
+    def compared(self, size: int, finest: int) -> np.ndarray | None:
+        """Where a field of `size` is compared with one of `finest`: the cells inside
+        whose four finer cells are inside too (None: everywhere)."""
+        inside = self.inside(size)
+        if inside is None:
+            return None
+        fine = self.inside(finest).astype(float)
+        return inside & (self.coarsen(fine, size) == 1)
 
 
-def mode_field(size: int, dtype: str = "float64") -> pde.ScalarField:
+PERIODIC = Domain()
+"""Domain: the periodic box (the study's default)"""
+
+
+def make_grid(size: int, domain: Domain = PERIODIC) -> pde.CartesianGrid:
+    """The grid of the domain with `size` points per side."""
+    return domain.grid(size)
+
+
+def _restricted(
+    grid: pde.CartesianGrid, data: np.ndarray, domain: Domain, dtype: str
+) -> pde.ScalarField:
+    """The density `data` with no grains outside the container."""
+    inside = domain.inside(grid.shape[0])
+    if inside is not None:
+        data = np.where(inside, data, 0.0)
+    return pde.ScalarField(grid, data, label="density", dtype=dtype)
+
+
+def mode_field(
+    size: int, dtype: str = "float64", domain: Domain = PERIODIC
+) -> pde.ScalarField:
     """The smooth initial condition of the field observable: a few cosines."""
-    grid = make_grid(size)
+    grid = make_grid(size, domain)
     x, y = np.moveaxis(grid.cell_coords, -1, 0)
     data = np.full(grid.shape, 10.0)
     for m, n, phase in FIELD_MODES:
         data += FIELD_AMPLITUDE * np.cos(2 * np.pi * (m * x + n * y) / LENGTH + phase)
-    return pde.ScalarField(grid, data, label="density", dtype=dtype)
+    return _restricted(grid, data, domain, dtype)
 
 
-def smooth_noise(size: int, seed: int, dtype: str = "float64") -> pde.ScalarField:
-    """Random Fourier modes of wavelength >= NOISE_SHORTEST: the same at every dx."""
+def smooth_noise(
+    size: int, seed: int, dtype: str = "float64", domain: Domain = PERIODIC
+) -> pde.ScalarField:
+    """Random Fourier modes of wavelength >= NOISE_SHORTEST: the same at every dx
+    (evaluated at the cells' centres, ``i * dx`` or ``(i + 1/2) dx``)."""
     top = math.floor(LENGTH / NOISE_SHORTEST)
     m = np.arange(-top, top + 1)
     mm, nn = np.meshgrid(m, m, indexing="ij")
@@ -115,13 +238,14 @@ def smooth_noise(size: int, seed: int, dtype: str = "float64") -> pde.ScalarFiel
         keep, rng.normal(size=keep.shape) + 1j * rng.normal(size=keep.shape), 0
     )
     coef *= NOISE_RMS / np.sqrt(np.sum(np.abs(coef) ** 2) / 2)  # rms of the real part
-    phase = np.exp(2j * np.pi * np.outer(np.arange(size), m) / size)  # i dx = i L / N
+    centres = np.arange(size) + (0 if domain.periodic else 0.5)  # in units of dx
+    phase = np.exp(2j * np.pi * np.outer(centres, m) / size)  # x / L = i / N
     data = 10.0 + (phase @ coef @ phase.T).real
-    return pde.ScalarField(make_grid(size), data, label="density", dtype=dtype)
+    return _restricted(make_grid(size, domain), data, domain, dtype)
 
 
 @functools.lru_cache(maxsize=6)
-def model(choice: Choice) -> pdegran.GranularPDE:
+def model(choice: Choice, domain: Domain = PERIODIC) -> pdegran.GranularPDE:
     """Both patterns' conditions in one model, so that they share one diffusion stage.
 
     ``make_steps(state)[0]`` is a step of squares, ``[1]`` one of stripes.
@@ -135,22 +259,28 @@ def model(choice: Choice) -> pdegran.GranularPDE:
         disc=choice.disc,
         diffusion_method=choice.method,
         diffusion_steps=choice.steps,
+        container=domain.container,
     )
 
 
 def run_steps(
-    choice: Choice, pattern: str, state: pde.ScalarField, count: int
+    choice: Choice,
+    pattern: str,
+    state: pde.ScalarField,
+    count: int,
+    domain: Domain = PERIODIC,
 ) -> tuple[np.ndarray, list[float], float]:
     """`count` steps of `pattern` from `state`: final data, CPU seconds per step,
-    Case-2 fraction of the last step."""
-    step = model(choice).make_steps(state)[list(PATTERNS).index(pattern)]
+    Case-2 fraction of the last step (of the sites inside)."""
+    eq = model(choice, domain)
+    step = eq.make_steps(state)[list(PATTERNS).index(pattern)]
     data = state.data.copy()
     times, case2 = [], 0
     for _ in range(count):
         start = time.thread_time()
         case2 = step(data)
         times.append(time.thread_time() - start)
-    return data, times, case2 / data.size
+    return data, times, eq.step_info(case2, state)["case2_fraction"]
 
 
 def _failure(err: Exception) -> str:
@@ -158,53 +288,63 @@ def _failure(err: Exception) -> str:
     return f"{type(err).__name__}: {str(err).splitlines()[0]}"
 
 
-def field_point(pattern: str, size: int, choice: dict) -> dict[str, Any]:
+def field_point(
+    pattern: str, size: int, choice: dict, domain: dict | None = None
+) -> dict[str, Any]:
     """The field after FIELD_STEPS steps from :func:`mode_field`, and the cost.
 
     Returns:
         dict: ``{"record": ..., "data": final density or None}``
     """
-    choice = Choice(**choice)
-    record = _base(pattern, size, choice) | {"map_steps": FIELD_STEPS}
+    choice, domain = Choice(**choice), Domain(**(domain or {}))
+    record = _base(pattern, size, choice, domain) | {"map_steps": FIELD_STEPS}
+    start = mode_field(size, choice.dtype, domain)
     try:
-        data, times, _ = run_steps(
-            choice, pattern, mode_field(size, choice.dtype), FIELD_STEPS
-        )
+        data, times, _ = run_steps(choice, pattern, start, FIELD_STEPS, domain)
     except (ValueError, pdegran.MapStepError) as err:  # refused, or failed in a step
         return {"record": record | {"status": _failure(err)}, "data": None}
     record |= {"status": "ok", "cost": float(np.median(times))}
     return {"record": record, "data": data}
 
 
-def saturated_point(pattern: str, size: int, choice: dict, seed: int) -> dict[str, Any]:
-    """Wavelength, peak density and Case-2 fraction after SATURATED_STEPS steps."""
-    choice = Choice(**choice)
-    record = _base(pattern, size, choice) | {"seed": seed, "map_steps": SATURATED_STEPS}
-    start = smooth_noise(size, seed, choice.dtype)
+def saturated_point(
+    pattern: str, size: int, choice: dict, seed: int, domain: dict | None = None
+) -> dict[str, Any]:
+    """Wavelength, peak density and Case-2 fraction after SATURATED_STEPS steps
+    (in a container: the wavelength and kind in its inscribed window, the peak and
+    the Case-2 fraction over the cells inside)."""
+    choice, domain = Choice(**choice), Domain(**(domain or {}))
+    record = _base(pattern, size, choice, domain)
+    record |= {"seed": seed, "map_steps": SATURATED_STEPS}
+    start = smooth_noise(size, seed, choice.dtype, domain)
     try:
-        data, times, case2 = run_steps(choice, pattern, start, SATURATED_STEPS)
+        data, times, case2 = run_steps(choice, pattern, start, SATURATED_STEPS, domain)
     except (ValueError, pdegran.MapStepError) as err:
         return {"record": record | {"status": _failure(err)}}
     final = pde.ScalarField(start.grid, data.astype(float))
+    inside = domain.inside(size)
     record |= {
         "status": "ok",
         "cost": float(np.median(times)),
-        "wavelength": float(dominant_wavelength(final)),
+        "wavelength": float(dominant_wavelength(final, inside=inside)),
         "peak": float(data.max()),
         "case2": float(case2),
-        "kind": classify(final).kind,
+        "kind": classify(final, inside=inside).kind,
     }
     return {"record": record}
 
 
-def _base(pattern: str, size: int, choice: Choice) -> dict[str, Any]:
-    return {"pattern": pattern, "size": size, "dx": LENGTH / size} | choice.to_dict()
+def _base(pattern: str, size: int, choice: Choice, domain: Domain) -> dict[str, Any]:
+    record = {"pattern": pattern, "size": size, "dx": LENGTH / size}
+    return record | choice.to_dict() | domain.to_dict()
 
 
 # --- onsets -----------------------------------------------------------------------
-def onset_spec(size: int, disc: str) -> SweepSpec:
+def onset_spec(size: int, disc: str, domain: Domain = PERIODIC) -> SweepSpec:
     """The sweeps' settings for onset points on this grid (one alpha at a time)."""
     return SweepSpec(
+        walls=domain.walls,
+        container=domain.container,
         epsilons=(0.0,),
         alphas=(1.0,),
         steps=ONSET_STEPS,
@@ -218,14 +358,20 @@ def onset_spec(size: int, disc: str) -> SweepSpec:
     )
 
 
-def onset_noise(size: int, seed: int, kind: str) -> np.ndarray:
+def onset_noise(
+    size: int, seed: int, kind: str, domain: Domain = PERIODIC
+) -> np.ndarray:
     """The start of an onset point: the paper's grid noise, or smooth noise of the
-    same root-mean-square (1e-3 / sqrt(3)) that means the same at every dx."""
+    same root-mean-square (1e-3 / sqrt(3)) that means the same at every dx (zero
+    outside a container)."""
+    grid = onset_spec(size, "lattice", domain).grid()
     if kind == "grid":
-        grid = onset_spec(size, "lattice").grid()
-        return pdegran.initial_state(grid, mean=10, noise=1e-3, seed=seed).data
-    smooth = smooth_noise(size, seed).data
-    return 10 + (smooth - 10) * (1e-3 / math.sqrt(3)) / NOISE_RMS
+        data = pdegran.initial_state(grid, mean=10, noise=1e-3, seed=seed).data
+    else:
+        smooth = smooth_noise(size, seed, domain=domain).data
+        data = 10 + (smooth - 10) * (1e-3 / math.sqrt(3)) / NOISE_RMS
+    inside = check_container(domain.container, grid)
+    return data if inside is None else np.where(inside, data, 0.0)
 
 
 def onset_point(
@@ -234,6 +380,7 @@ def onset_point(
     disc: str,
     seed: int,
     noise: str,
+    domain: dict | None = None,
     *coarser: dict[str, Any],
 ) -> dict[str, Any]:
     """The onset alpha of the flat -> pattern transition by the sweeps' protocol.
@@ -246,13 +393,23 @@ def onset_point(
     linearised map's onset for this noise (:func:`linear_onsets`, factor 1.02; both
     sides of the bracket are simulated, so the guess only saves evaluations); else
     extrapolated from the onsets of the `coarser` grids (factor 1.05), or
-    ONSET_GUESS (factor 1.1).
+    ONSET_GUESS (factor 1.1). In a domain with walls or a container the linear theory
+    (of periodic modes) does not hold: at epsilon = 0 the guess is the periodic grid's
+    alpha_c (factor 1.05, bisected to ONSET_RTOL), kept as ``alpha_c_periodic``.
     """
-    spec = onset_spec(size, disc)
-    start = onset_noise(size, seed, noise)
-    linear = linear_onsets(start, disc) if epsilon == 0 else {}
+    domain = Domain(**(domain or {}))
+    spec = onset_spec(size, disc, domain)
+    start = onset_noise(size, seed, noise, domain)
+    linear = linear_onsets(start, disc) if epsilon == 0 and domain.periodic else {}
+    periodic = {}
+    if epsilon == 0 and not domain.periodic:
+        shape, dx = start.shape, LENGTH / size
+        alpha_c = flat_onset(shape, dx, radius=RADIUS, diffusion=DIFFUSION, disc=disc)
+        periodic = {"alpha_c_periodic": alpha_c.alpha}
     if linear:
         guess, factor = 0.99 * linear["alpha_linear"], 1.02
+    elif periodic:
+        guess, factor = periodic["alpha_c_periodic"], 1.05
     elif coarser:
         values = [c["record"]["onset"] for c in coarser]
         ratio = values[-1] / values[-2] if len(values) > 1 else 1.0
@@ -292,7 +449,7 @@ def onset_point(
         "onset": math.sqrt(low * high),
         "evaluations": evaluations,
     }
-    return {"record": record | linear}
+    return {"record": record | domain.to_dict() | linear | periodic}
 
 
 # --- linear theory at epsilon = 0 -------------------------------------------------

@@ -44,6 +44,19 @@ Run (about 40 minutes on two shared cores)::
 
 ``--analyse`` only redraws from ``--out``; ``--sizes 64 128`` runs a small study
 (the largest size is the reference), ``--sizes 32`` every choice on one grid.
+
+``--walls box|channel|periodic`` and ``--container circle`` compute every point in
+that domain (the walls at 0 and L, the circular cell of diameter L; a container
+without ``--walls`` lies in a box), with the second-stage methods it admits: in a
+container ``container-exact`` (the exact method, and the reference's) and
+``container-explicit`` (its Euler substeps); in a box or a channel ``spectral`` (the
+DCT on wall axes), ``spectral-fd`` and py-pde's steppers. Steppers the domain refuses
+are left out of the plan. The reference is the area disc with the exact method on the
+finest grid of the same domain; errors are measured inside the container only (the
+field where a cell's four finer cells are inside too, the wavelength and kind in its
+inscribed window). The files are named after the domain
+(``speed_accuracy_circle.csv``, ...), and a folder of points is analysed only as the
+domain it was computed in.
 """
 
 from __future__ import annotations
@@ -63,6 +76,7 @@ import accuracy_points as sa
 import numpy as np
 
 from pdegran.core.io import csv_table, write_atomic
+from pdegran.core.validation import CONTAINER_SHAPES, WALLS
 from pdegran.models.granular.diffusion import smallest_diffusion_steps
 from pdegran.sweeps import Chain, Task, TaskResult, TaskStore, connect, drive
 
@@ -75,51 +89,74 @@ SEEDS = (0, 1)
 STEPPERS = ("euler", "runge-kutta", "implicit", "crank-nicolson")
 """tuple: py-pde's time steppers charted (scipy's BDF is refused beyond 128^2 and
 costs thousands of spectral steps, see the README)"""
-REFERENCE = sa.Choice(disc="area")
-"""Choice: the continuum reference, computed on the finest grid only"""
+ALL_STEPPERS = (*STEPPERS, "container-explicit")
+"""tuple: the time steppers of every domain (a container admits only the last)"""
 STEP_COST = {32: 3e-5, 64: 3e-4, 128: 3e-3, 256: 3e-2, 512: 0.45}
 """dict: rough seconds per step, to start the longest points first"""
 
 
 # --- what to measure ---------------------------------------------------------------
-def substeps(method: str, size: int) -> list[int]:
+def substeps(method: str, size: int, domain: sa.Domain = sa.PERIODIC) -> list[int]:
     """Substep counts of a time stepper on a grid: from the smallest admissible up.
 
-    Euler, RK4 and implicit Euler: 1, 2 and 4 times the smallest (implicit Euler's
-    smallest converges, but slowly); Crank-Nicolson admits 1 (relaxed), then a
-    quarter of and the full explicit Euler bound.
+    Euler, RK4, implicit Euler and the container's Euler: 1, 2 and 4 times the
+    smallest (implicit Euler's smallest converges, but slowly); Crank-Nicolson admits
+    1 (relaxed), then a quarter of and the full explicit Euler bound.
     """
     shape, dx = (size, size), sa.LENGTH / size
+    grid = domain.grid(size)
+    where = {"periodic": tuple(grid.periodic), "container": domain.inside(size)}
     if method == "crank-nicolson":
-        euler = smallest_diffusion_steps("euler", shape, dx, sa.DIFFUSION)
+        euler = smallest_diffusion_steps("euler", shape, dx, sa.DIFFUSION, **where)
         return sorted({1, max(1, euler // 4), euler})
-    smallest = smallest_diffusion_steps(method, shape, dx, sa.DIFFUSION)
+    smallest = smallest_diffusion_steps(method, shape, dx, sa.DIFFUSION, **where)
     return [smallest, 2 * smallest, 4 * smallest]
 
 
-def spatial_choices() -> list[sa.Choice]:
-    """The choices with exact diffusion: both discs, both precisions, spectral-fd."""
+def spatial_choices(domain: sa.Domain = sa.PERIODIC) -> list[sa.Choice]:
+    """The choices with exact diffusion: both discs, both precisions, and the
+    5-point Laplacian applied exactly where that is another method (spectral-fd)."""
     choices = [
-        sa.Choice(disc=disc, dtype=dtype)
+        sa.Choice(disc=disc, method=domain.exact, dtype=dtype)
         for disc in ("lattice", "area")
         for dtype in ("float64", "float32")
     ]
-    return [*choices, sa.Choice(method="spectral-fd")]
+    if domain.stencil_exact != domain.exact:
+        choices.append(sa.Choice(method=domain.stencil_exact))
+    return choices
+
+
+ONE_COUNT = {"crank-nicolson": -1, "implicit": 1, "container-explicit": 1}
+"""dict: which of :func:`substeps` a stepper runs where it runs one count (default
+the smallest)"""
 
 
 def stepper_choices(
-    size: int, steppers: tuple[str, ...], *, all_counts: bool
+    size: int,
+    steppers: tuple[str, ...],
+    *,
+    all_counts: bool,
+    domain: sa.Domain = sa.PERIODIC,
 ) -> list[sa.Choice]:
-    """py-pde's time steppers on the lattice in float64: all substep counts, or one
-    (implicit Euler: twice its smallest, the fast iteration; Crank-Nicolson: the
-    explicit bound; the others: their smallest)."""
+    """The time steppers on the lattice in float64: all substep counts, or one
+    (implicit Euler and the container's Euler: twice their smallest, away from the
+    bound where the grid-scale modes are not damped; Crank-Nicolson: the explicit
+    bound; the others: their smallest)."""
     choices = []
     for method in steppers:
-        counts = substeps(method, size)
+        counts = substeps(method, size, domain)
         if not all_counts:
-            counts = [counts[{"crank-nicolson": -1, "implicit": 1}.get(method, 0)]]
+            counts = [counts[ONE_COUNT.get(method, 0)]]
         choices += [sa.Choice(method=method, steps=s) for s in counts]
     return choices
+
+
+def admitted(steppers: tuple[str, ...], domain: sa.Domain) -> tuple[str, ...]:
+    """The steppers the domain admits (the others are left out of its plan)."""
+    refused = [m for m in steppers if m not in domain.steppers]
+    if refused:
+        _logger.info("left out (the %s domain refuses them): %s", domain.name, refused)
+    return tuple(m for m in steppers if m in domain.steppers)
 
 
 @dataclass
@@ -145,65 +182,71 @@ def plan(
     *,
     observables: tuple[str, ...] = ("field", "saturated", "onset"),
     steppers: tuple[str, ...] = STEPPERS,
+    domain: sa.Domain = sa.PERIODIC,
 ) -> list[Point]:
-    """Every point of the study (see the module's description).
+    """Every point of the study (see the module's description) in `domain`.
 
     The finest of several sizes holds only the reference (and, for the field, the
-    lattice with spectral diffusion); the steppers run all their substep counts on
-    the coarsest grid and one count elsewhere; onsets skip the finest grid. With a
-    single size, every choice runs on it.
+    lattice with exact diffusion); the steppers the domain admits run all their
+    substep counts on the coarsest grid and one count elsewhere; onsets skip the
+    finest grid. With a single size, every choice runs on it.
     """
     finest, coarsest = max(sizes), min(sizes)
     single = len(sizes) == 1
+    steppers = admitted(steppers, domain)
     points = []
     for size in sizes:
         reference_only = size == finest and not single
         for pattern in sa.PATTERNS:
             if "field" in observables:
                 if reference_only:
-                    choices = [REFERENCE, sa.Choice()]
+                    choices = [domain.reference, sa.Choice(method=domain.exact)]
                 else:
-                    choices = spatial_choices() + stepper_choices(
-                        size, steppers, all_counts=size == coarsest
+                    choices = spatial_choices(domain) + stepper_choices(
+                        size, steppers, all_counts=size == coarsest, domain=domain
                     )
-                points += [_field(pattern, size, choice) for choice in choices]
+                points += [_field(pattern, size, c, domain) for c in choices]
             if "saturated" in observables:
                 if reference_only:
-                    choices = [REFERENCE]
+                    choices = [domain.reference]
                 else:
-                    choices = spatial_choices()
+                    choices = spatial_choices(domain)
                     if size <= 128:
-                        choices += stepper_choices(size, steppers, all_counts=False)
+                        choices += stepper_choices(
+                            size, steppers, all_counts=False, domain=domain
+                        )
                 points += [
-                    _saturated(pattern, size, choice, seed)
+                    _saturated(pattern, size, choice, seed, domain)
                     for choice in choices
                     for seed in SEEDS
                 ]
     if "onset" in observables:
-        points += onset_plan([s for s in sizes if s < finest or single])
+        points += onset_plan([s for s in sizes if s < finest or single], domain)
     return points
 
 
-def _field(pattern: str, size: int, choice: sa.Choice) -> Point:
+def _field(pattern: str, size: int, choice: sa.Choice, domain: sa.Domain) -> Point:
     return Point(
         f"field-{pattern}-{size}-{slug(choice)}",
         sa.field_point,
-        (pattern, size, choice.to_dict()),
+        (pattern, size, choice.to_dict(), domain.to_dict()),
         sa.FIELD_STEPS * STEP_COST.get(size, 1.0) * _factor(choice, size),
         data=True,
     )
 
 
-def _saturated(pattern: str, size: int, choice: sa.Choice, seed: int) -> Point:
+def _saturated(
+    pattern: str, size: int, choice: sa.Choice, seed: int, domain: sa.Domain
+) -> Point:
     return Point(
         f"saturated-{pattern}-{size}-{slug(choice)}-s{seed}",
         sa.saturated_point,
-        (pattern, size, choice.to_dict(), seed),
+        (pattern, size, choice.to_dict(), seed, domain.to_dict()),
         sa.SATURATED_STEPS * STEP_COST.get(size, 1.0) * _factor(choice, size),
     )
 
 
-def onset_plan(sizes: list[int]) -> list[Point]:
+def onset_plan(sizes: list[int], domain: sa.Domain = sa.PERIODIC) -> list[Point]:
     """The onset series: eps = 0 (both discs) and eps = -3 (both discs from grid
     noise, the lattice from smooth noise); at eps = -3 a grid's bracket starts from
     the coarser grids' onsets, so it waits for them."""
@@ -221,7 +264,7 @@ def onset_plan(sizes: list[int]) -> list[Point]:
                     Point(
                         key,
                         sa.onset_point,
-                        (epsilon, size, disc, seed, noise),
+                        (epsilon, size, disc, seed, noise, domain.to_dict()),
                         # a chain's later points wait: start its head early
                         1e4 + evaluations * sa.ONSET_STEPS * STEP_COST.get(size, 1.0),
                         after=list(chain) if epsilon != 0 else [],
@@ -295,25 +338,53 @@ def read(out: Path) -> dict[str, dict[str, Any]]:
     return {p.stem: json.loads(p.read_text()) for p in sorted(out.glob("*.json"))}
 
 
-def rms_error(data: np.ndarray, reference: np.ndarray) -> float:
-    """Root-mean-square difference relative to the reference's fluctuation."""
+def rms_error(
+    data: np.ndarray, reference: np.ndarray, where: np.ndarray | None = None
+) -> float:
+    """Root-mean-square difference relative to the reference's fluctuation, over
+    the cells `where` (all if None)."""
+    if where is not None:
+        data, reference = data[where], reference[where]
     return float(np.sqrt(np.mean((data - reference) ** 2)) / reference.std())
 
 
-def same_grid_reference(choice: sa.Choice) -> sa.Choice | None:
+def same_grid_reference(
+    choice: sa.Choice, domain: sa.Domain = sa.PERIODIC
+) -> sa.Choice | None:
     """What a choice's time-stepping or precision error is measured against."""
-    lattice_spectral = sa.Choice()
-    if choice.steps is not None or choice == lattice_spectral:
-        return sa.Choice(disc=choice.disc, method="spectral-fd")
+    stencil = sa.Choice(disc=choice.disc, method=domain.stencil_exact)
+    if choice.steps is not None:
+        return stencil
+    if choice == sa.Choice(method=domain.exact) and choice != stencil:
+        return stencil  # the continuum's diffusion against the stencil's
     if choice.dtype == "float32":
         return sa.Choice(disc=choice.disc, method=choice.method)
     return None
 
 
-def analyse_field(out: Path, records: dict, finest: int) -> list[dict]:
-    """Errors of the field after FIELD_STEPS steps (one row per point)."""
+def check_domain(records: dict, domain: sa.Domain) -> str | None:
+    """Why the records in a study's folder are not of `domain` (None if they are;
+    records without a domain are periodic)."""
+    others = {
+        (rec.get("walls", "periodic"), rec.get("container")) for rec in records.values()
+    } - {(domain.walls, domain.container)}
+    if not others:
+        return None
+    walls, container = sorted(others, key=str)[0]
+    return (
+        f"the points there were computed with walls={walls!r}, container="
+        f"{container!r}, not walls={domain.walls!r}, container={domain.container!r}"
+    )
+
+
+def analyse_field(
+    out: Path, records: dict, finest: int, domain: sa.Domain = sa.PERIODIC
+) -> list[dict]:
+    """Errors of the field after FIELD_STEPS steps (one row per point), inside the
+    container only: against the finest grid where a cell's four finer cells are
+    inside too, on the same grid over the cells inside."""
     rows = []
-    reference = sa.Choice(disc="area")
+    reference = domain.reference
     for key, rec in records.items():
         if not key.startswith("field-"):
             continue
@@ -324,17 +395,18 @@ def analyse_field(out: Path, records: dict, finest: int) -> list[dict]:
             continue
         data = np.load(out / f"{key}.npy").astype(float)
         ref_key = f"field-{pattern}-{finest}-{slug(reference)}"
-        stride = finest // size
-        ref = np.load(out / f"{ref_key}.npy")[::stride, ::stride]
+        ref = domain.coarsen(np.load(out / f"{ref_key}.npy"), size)
         row |= {"reference": f"dx={sa.LENGTH / finest:g} {reference.label}"}
-        row["error"] = rms_error(data, ref) if ref_key != key else None
-        twin = same_grid_reference(choice)
+        where = domain.compared(size, finest)
+        row["error"] = rms_error(data, ref, where) if ref_key != key else None
+        twin = same_grid_reference(choice, domain)
         twin_file = out / f"field-{pattern}-{size}-{slug(twin)}.npy" if twin else None
         if twin_file is not None and twin_file.is_file():
             grid_row = _row("field-same-grid", rec, choice)
+            inside = domain.inside(size)
             grid_row |= {
                 "reference": f"dx={rec['dx']:g} {twin.label}",
-                "error": rms_error(data, np.load(twin_file)),
+                "error": rms_error(data, np.load(twin_file), inside),
             }
             rows.append(grid_row)
     return rows
@@ -354,7 +426,9 @@ def _row(observable: str, rec: dict, choice: sa.Choice) -> dict[str, Any]:
     }
 
 
-def analyse_saturated(records: dict, finest: int) -> list[dict]:
+def analyse_saturated(
+    records: dict, finest: int, domain: sa.Domain = sa.PERIODIC
+) -> list[dict]:
     """Seed means, their scatter and their errors (one row per choice and grid)."""
     groups = defaultdict(list)
     for key, rec in records.items():
@@ -388,8 +462,11 @@ def analyse_saturated(records: dict, finest: int) -> list[dict]:
                 "kinds": " ".join(entry["kinds"]),
             }
             for label, ref_key in [
-                ("error", (pattern, finest, sa.Choice(disc="area"))),
-                ("error_same_grid", (pattern, size, same_grid_reference(choice))),
+                ("error", (pattern, finest, domain.reference)),
+                (
+                    "error_same_grid",
+                    (pattern, size, same_grid_reference(choice, domain)),
+                ),
             ]:
                 ref = summary.get(ref_key)
                 if (
@@ -406,8 +483,12 @@ def analyse_saturated(records: dict, finest: int) -> list[dict]:
     return rows
 
 
-def analyse_onsets(records: dict, saturated: list[dict]) -> list[dict]:
-    """Onsets per grid (seed means), their spread, the linear theory, the changes."""
+def analyse_onsets(
+    records: dict, saturated: list[dict], domain: sa.Domain = sa.PERIODIC
+) -> list[dict]:
+    """Onsets per grid (seed means), their spread, the linear theory (periodic: its
+    onsets; else the periodic grid's alpha_c), the changes."""
+    exact = f"{domain.exact} float64"
     cost = {
         (r["size"], r["curve"]): r["cost"]
         for r in saturated
@@ -424,8 +505,8 @@ def analyse_onsets(records: dict, saturated: list[dict]) -> list[dict]:
             "observable": f"onset eps={epsilon:g} {noise} noise",
             "size": size,
             "dx": sa.LENGTH / size,
-            "curve": f"{disc} spectral float64",
-            "cost": cost.get((size, f"{disc} spectral float64")),
+            "curve": f"{disc} {exact}",
+            "cost": cost.get((size, f"{disc} {exact}")),
             "value": statistics.fmean(values),
             "scatter": (max(values) - min(values)) / 2,
             "seeds": len(values),
@@ -433,9 +514,11 @@ def analyse_onsets(records: dict, saturated: list[dict]) -> list[dict]:
             "low": min(r["low"] for r in recs),
             "high": max(r["high"] for r in recs),
         }
-        if epsilon == 0:
+        if "alpha_c" in recs[0]:
             row["alpha_c"] = recs[0]["alpha_c"]
             row["alpha_linear"] = statistics.fmean(r["alpha_linear"] for r in recs)
+        if "alpha_c_periodic" in recs[0]:
+            row["alpha_c_periodic"] = recs[0]["alpha_c_periodic"]
         rows.append(row)
     for row in rows:  # the change to the next finer grid of the same series
         finer = [
@@ -491,8 +574,25 @@ COLOURS = {
     "lattice runge-kutta float64": "C6",
     "lattice implicit float64": "C7",
     "lattice crank-nicolson float64": "C8",
+    "lattice container-exact float64": "C0",
+    "area container-exact float64": "C1",
+    "lattice container-exact float32": "C2",
+    "area container-exact float32": "C3",
+    "lattice container-explicit float64": "C5",
 }
 MARKERS = {64: "o", 128: "s", 256: "^", 512: "D"}
+
+
+def reference_label(domain: sa.Domain, finest: int) -> str:
+    """The continuum reference in the charts' titles."""
+    method = "" if domain.periodic else f" {domain.exact}"
+    return f"dx = {sa.LENGTH / finest:g} area{method}"
+
+
+def _domain_title(fig, domain: sa.Domain) -> None:
+    """Name the domain above a chart (the periodic box is the default)."""
+    if not domain.periodic:
+        fig.suptitle(f"walls: {domain.walls}, container: {domain.container}")
 
 
 def _curves(rows: list[dict], *, per_size: bool = False) -> dict[tuple, list[dict]]:
@@ -513,7 +613,9 @@ def _failures(rows: list[dict]) -> str:
     return "\n".join(f"failed: {c.split()[1]} at dx={dx:g}" for c, dx in failed)
 
 
-def plot_field(rows: list[dict], path: Path) -> None:
+def plot_field(
+    rows: list[dict], path: Path, *, domain: sa.Domain = sa.PERIODIC, finest: int = 512
+) -> None:
     import matplotlib.pyplot as plt
 
     plt.rc("axes", titlesize=9)
@@ -553,7 +655,8 @@ def plot_field(rows: list[dict], path: Path) -> None:
                     color=COLOURS[curve],
                 )
         ax.set_title(
-            f"{pattern}: field after {sa.FIELD_STEPS} steps, against dx = 0.25 area"
+            f"{pattern}: field after {sa.FIELD_STEPS} steps, against "
+            + reference_label(domain, finest)
         )
         _legend(ax)
         ax = axes[i, 1]
@@ -576,13 +679,15 @@ def plot_field(rows: list[dict], path: Path) -> None:
             fontsize=7,
         )
         ax.set_title(
-            f"{pattern}: against spectral-fd (float32: float64) on the same grid"
+            f"{pattern}: against {domain.stencil_exact} (float32: float64) on the "
+            "same grid"
         )
         _legend(ax)
     for ax in axes.flat:
         ax.set_xlabel("CPU seconds per step")
         ax.set_ylabel("rms error / rms fluctuation")
     _marker_note(axes[0, 0])
+    _domain_title(fig, domain)
     fig.savefig(path, dpi=72)
     plt.close(fig)
 
@@ -598,7 +703,9 @@ def _marker_note(ax) -> None:
     ax.annotate(text, (0.01, 1.08), xycoords="axes fraction", fontsize=8)
 
 
-def plot_saturated(rows: list[dict], path: Path) -> None:
+def plot_saturated(
+    rows: list[dict], path: Path, *, domain: sa.Domain = sa.PERIODIC
+) -> None:
     import matplotlib.pyplot as plt
 
     plt.rc("axes", titlesize=9)
@@ -643,11 +750,14 @@ def plot_saturated(rows: list[dict], path: Path) -> None:
             ax.set_ylabel("|mean / reference - 1|")
     _legend(axes[0, 0])
     _marker_note(axes[0, 0])
+    _domain_title(fig, domain)
     fig.savefig(path, dpi=72)
     plt.close(fig)
 
 
-def plot_onset(rows: list[dict], path: Path) -> None:
+def plot_onset(
+    rows: list[dict], path: Path, *, domain: sa.Domain = sa.PERIODIC
+) -> None:
     import matplotlib.pyplot as plt
 
     plt.rc("axes", titlesize=9)
@@ -672,13 +782,14 @@ def plot_onset(rows: list[dict], path: Path) -> None:
             color=COLOURS[curve],
             label=label,
         )
-        if eps0:
+        theory = "alpha_c" if domain.periodic else "alpha_c_periodic"
+        if eps0 and theory in pts[0]:
             ax.plot(
                 [r["dx"] for r in pts],
-                [r["alpha_c"] for r in pts],
+                [r[theory] for r in pts],
                 ":",
                 color=COLOURS[curve],
-                label=f"alpha_c (linear), {curve.split()[0]}",
+                label=f"{theory} (linear), {curve.split()[0]}",
             )
         ax = axes[1] if eps0 else axes[2]
         if eps0:
@@ -719,6 +830,7 @@ def plot_onset(rows: list[dict], path: Path) -> None:
     for ax in axes:
         _legend(ax)
     _marker_note(axes[1])
+    _domain_title(fig, domain)
     fig.savefig(path, dpi=72)
     plt.close(fig)
 
@@ -735,7 +847,12 @@ def rate(pts: list[dict], x: str, y: str) -> float | None:
 
 
 def report(
-    field_rows: list[dict], sat_rows: list[dict], onset_rows: list[dict]
+    field_rows: list[dict],
+    sat_rows: list[dict],
+    onset_rows: list[dict],
+    *,
+    domain: sa.Domain = sa.PERIODIC,
+    finest: int = 512,
 ) -> None:
     """Print the tables the README quotes."""
     print(
@@ -764,7 +881,10 @@ def report(
                 order = rate(pts, "dx", "error") or 0
                 print(f"  {pattern:8s} {curve:30s} {cells}  rate {order:.2f}")
                 print(f"  {'':8s} {'':30s} ms/step {costs}")
-    print("\nfield: error against spectral-fd on the same grid (float32: float64)")
+    print(
+        f"\nfield: error against {domain.stencil_exact} on the same grid (float32: "
+        "float64)"
+    )
     for pattern in sa.PATTERNS:
         groups = defaultdict(list)
         for r in field_rows:
@@ -788,7 +908,10 @@ def report(
             print(
                 f"  {pattern:8s} {r['choice']:30s} N={r['size']:3d} {r['status'][:150]}"
             )
-    print("\nsaturated pattern: mean (se) and error against dx = 0.25 area")
+    print(
+        "\nsaturated pattern: mean (se) and error against",
+        reference_label(domain, finest),
+    )
     for pattern in sa.PATTERNS:
         for name in OBSERVABLES:
             for curve in COLOURS:
@@ -817,6 +940,8 @@ def report(
             if "alpha_c" in r
             else ""
         )
+        if "alpha_c_periodic" in r:
+            extra = f" alpha_c of the periodic grid {r['alpha_c_periodic']:.4f}"
         change = (
             f" change to dx/2 {r['change_to_finer']:.1%}"
             if r.get("change_to_finer")
@@ -855,9 +980,23 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument(
         "--steppers",
         nargs="*",
-        default=list(STEPPERS),
-        choices=STEPPERS,
-        help="py-pde's time steppers to chart (none: exact diffusion only)",
+        default=None,
+        choices=ALL_STEPPERS,
+        help="the time steppers to chart (none: exact diffusion only; by default "
+        "py-pde's, or in a container its explicit substeps); those the domain refuses "
+        "are left out",
+    )
+    parser.add_argument(
+        "--walls",
+        choices=list(WALLS),
+        default=None,
+        help="the grid's walls (default: periodic, or a box around a container)",
+    )
+    parser.add_argument(
+        "--container",
+        choices=list(CONTAINER_SHAPES),
+        default=None,
+        help="a container: every point in a circular cell, errors inside it only",
     )
     parser.add_argument("--analyse", action="store_true", help="only analyse --out")
     parser.add_argument(
@@ -867,27 +1006,39 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
     sizes = tuple(sorted(args.sizes))
+    walls = args.walls or ("periodic" if args.container is None else "box")
+    domain = sa.Domain(walls=walls, container=args.container)
     start = time.perf_counter()
     if not args.analyse:
         if not args.resume and args.out.is_dir() and any(args.out.iterdir()):
             parser.error(f"{args.out} holds points: pass --resume to continue them")
+        steppers = domain.steppers if args.steppers is None else args.steppers
         points = plan(
-            sizes, observables=tuple(args.observables), steppers=tuple(args.steppers)
+            sizes,
+            observables=tuple(args.observables),
+            steppers=tuple(steppers),
+            domain=domain,
         )
+        if args.resume and (mismatch := check_domain(read(args.out), domain)):
+            parser.error(f"{args.out}: {mismatch}")
         run(points, args.out, args.workers)
     records = read(args.out)
+    if mismatch := check_domain(records, domain):
+        parser.error(f"{args.out}: {mismatch}")
     finest = max(sizes)
-    field_rows = analyse_field(args.out, records, finest)
-    sat_rows = analyse_saturated(records, finest)
-    onset_rows = analyse_onsets(records, sat_rows)
+    field_rows = analyse_field(args.out, records, finest, domain)
+    sat_rows = analyse_saturated(records, finest, domain)
+    onset_rows = analyse_onsets(records, sat_rows, domain)
     args.docs.mkdir(parents=True, exist_ok=True)
-    write_csv(args.docs / "speed_accuracy_points.csv", points_table(records))
-    write_csv(args.docs / "speed_accuracy.csv", field_rows + sat_rows + onset_rows)
+    name = "speed_accuracy" if domain.periodic else f"speed_accuracy_{domain.name}"
+    write_csv(args.docs / f"{name}_points.csv", points_table(records))
+    write_csv(args.docs / f"{name}.csv", field_rows + sat_rows + onset_rows)
     if not args.no_charts:
-        plot_field(field_rows, args.docs / "speed_accuracy_field.png")
-        plot_saturated(sat_rows, args.docs / "speed_accuracy_saturated.png")
-        plot_onset(onset_rows, args.docs / "speed_accuracy_onset.png")
-    report(field_rows, sat_rows, onset_rows)
+        charts = {"domain": domain}
+        plot_field(field_rows, args.docs / f"{name}_field.png", finest=finest, **charts)
+        plot_saturated(sat_rows, args.docs / f"{name}_saturated.png", **charts)
+        plot_onset(onset_rows, args.docs / f"{name}_onset.png", **charts)
+    report(field_rows, sat_rows, onset_rows, domain=domain, finest=finest)
     _logger.info("done in %.0f s", time.perf_counter() - start)
 
 
