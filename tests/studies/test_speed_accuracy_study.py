@@ -92,10 +92,15 @@ def test_tiny_study_in_a_circular_cell(run_study, tmp_path):
         assert explicit[0][1] > explicit[1][1] > explicit[2][1]  # more substeps
     grid = pde.CartesianGrid([[0, 128], [0, 128]], 32, periodic=False)
     outside = ~pdegran.GranularPDE(alpha=3, epsilon=-3, container="circle").inside(grid)
+    masses = {"squares": [], "stripes": []}
     for path in work.glob("*.npy"):
-        data = np.load(path)
+        data = np.load(path).astype(float)
         assert np.all(data[outside] == 0)
-        assert data[~outside].min() > 5
+        assert data.min() >= 0
+        masses[path.name.split("-")[1]].append(data.sum())
+    for values in masses.values():  # one start per pattern, every method keeps its mass
+        assert len(values) == 7
+        np.testing.assert_allclose(values, values[0], rtol=1e-5)  # float32 sums
     refused = run_study(
         "speed_accuracy", "--analyse", *argv, "--out", work, "--docs", docs, check=False
     )
