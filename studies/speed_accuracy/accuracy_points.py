@@ -197,11 +197,6 @@ PERIODIC = Domain()
 """Domain: the periodic box (the study's default)"""
 
 
-def make_grid(size: int, domain: Domain = PERIODIC) -> pde.CartesianGrid:
-    """The grid of the domain with `size` points per side."""
-    return domain.grid(size)
-
-
 def _restricted(
     grid: pde.CartesianGrid, data: np.ndarray, domain: Domain, dtype: str
 ) -> pde.ScalarField:
@@ -216,7 +211,7 @@ def mode_field(
     size: int, dtype: str = "float64", domain: Domain = PERIODIC
 ) -> pde.ScalarField:
     """The smooth initial condition of the field observable: a few cosines."""
-    grid = make_grid(size, domain)
+    grid = domain.grid(size)
     x, y = np.moveaxis(grid.cell_coords, -1, 0)
     data = np.full(grid.shape, 10.0)
     for m, n, phase in FIELD_MODES:
@@ -241,7 +236,7 @@ def smooth_noise(
     centres = np.arange(size) + (0 if domain.periodic else 0.5)  # in units of dx
     phase = np.exp(2j * np.pi * np.outer(centres, m) / size)  # x / L = i / N
     data = 10.0 + (phase @ coef @ phase.T).real
-    return _restricted(make_grid(size, domain), data, domain, dtype)
+    return _restricted(domain.grid(size), data, domain, dtype)
 
 
 @functools.lru_cache(maxsize=6)
@@ -370,7 +365,7 @@ def onset_noise(
     else:
         smooth = smooth_noise(size, seed, domain=domain).data
         data = 10 + (smooth - 10) * (1e-3 / math.sqrt(3)) / NOISE_RMS
-    inside = check_container(domain.container, grid)
+    inside = domain.inside(size)  # on the sweeps' grid, which is the domain's
     return data if inside is None else np.where(inside, data, 0.0)
 
 
