@@ -200,6 +200,7 @@ def test_bad_periodicity_is_refused(periodic):
         )
 
 
+@pytest.mark.slow  # compiles the float32 kernels with a domain: 8-10 s each, cold
 @pytest.mark.parametrize("disc", ["lattice", "area"])
 def test_float32_with_walls_and_a_container_follows_the_twin(rng, disc):
     """The float32 kernel in a domain stays within float32 round-off of the twin."""
