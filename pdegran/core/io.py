@@ -322,13 +322,18 @@ def locked_directory(folder: str | Path) -> Iterator[list[Path]]:
         lock.acquire()
     except OSError as err:
         remove_empty_folders(created)
-        reason = err.strerror or str(err)
-        msg = f"Cannot create or write the output directory {path}: {reason}"
-        raise ValueError(msg) from None
+        raise unwritable_directory(path, err) from None
     try:
         yield created
     finally:
         lock.release()
+
+
+def unwritable_directory(path: Path, err: OSError) -> ValueError:
+    """The error for an output directory that cannot be created or written."""
+    reason = err.strerror or str(err)
+    msg = f"Cannot create or write the output directory {path}: {reason}"
+    return ValueError(msg)
 
 
 def remove_empty_folders(folders: Iterable[Path]) -> None:
@@ -353,6 +358,7 @@ __all__ = [
     "locked_directory",
     "read_npz",
     "remove_empty_folders",
+    "unwritable_directory",
     "write_atomic",
     "write_error",
     "write_json",

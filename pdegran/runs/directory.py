@@ -19,6 +19,7 @@ from ..core.io import (
     DamagedFileError,
     locked_directory,
     remove_empty_folders,
+    unwritable_directory,
     write_json,
 )
 from ..trackers.checkpoint import saved_checkpoints
@@ -144,9 +145,7 @@ class RunDirectory:
                 pass
         except OSError as err:
             remove_empty_folders(made)
-            reason = err.strerror or str(err)
-            msg = f"Cannot create or write the output directory {self.path}: {reason}"
-            raise ValueError(msg) from None
+            raise unwritable_directory(self.path, err) from None
         try:
             yield
         except BaseException:
@@ -187,6 +186,7 @@ class RunDirectory:
         except ValueError as err:  # UnicodeDecodeError too
             reason = f"{err}; replace the run with --overwrite"
             raise DamagedFileError(path, reason) from None
+
 
 def _remove_folders(folders: Sequence[Path]) -> None:
     """Remove the folders that are empty, innermost first."""

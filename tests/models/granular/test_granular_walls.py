@@ -73,21 +73,28 @@ def test_methods_without_container_support_are_refused_by_the_model():
         eq.check_state(state)
 
 
+def run_keeping_grains(periodic, container, *, seed: int, steps: int):
+    """Both stages from a noisy layer for `steps`; asserts the mass to 1e-12 and the
+    outside empty, returns the final state."""
+    eq = model(container=container)
+    grid = box(periodic=periodic)
+    state = eq.initial_state(grid, seed=seed, noise=1)
+    mass = state.data.sum()
+    result = eq.solve(state, t_range=steps, tracker=None)
+    assert result.data.sum() == pytest.approx(mass, rel=1e-12)
+    inside = eq.inside(grid)
+    if inside is not None:
+        assert not result.data[~inside].any()
+    return result
+
+
 @pytest.mark.parametrize(
     ("periodic", "container"),
     [(False, None), ([True, False], None), (True, "circle"), (False, "circle")],
 )
 def test_map_conserves_mass_and_leaves_the_outside_empty(periodic, container):
     """Both stages together keep every grain inside, to 1e-12 over 200 steps."""
-    eq = model(container=container)
-    grid = box(periodic=periodic)
-    state = eq.initial_state(grid, seed=1, noise=1)
-    mass = state.data.sum()
-    result = eq.solve(state, t_range=200, tracker=None)
-    assert result.data.sum() == pytest.approx(mass, rel=1e-12)
-    inside = eq.inside(grid)
-    if inside is not None:
-        assert not result.data[~inside].any()
+    result = run_keeping_grains(periodic, container, seed=1, steps=200)
     assert result.data.std() > 1  # a pattern formed
     assert result.data.min() > -1e-12 * result.data.max()
 
@@ -121,12 +128,4 @@ def test_parameters_name_the_container_as_json():
 @pytest.mark.parametrize(("periodic", "container"), [(False, None), (True, "circle")])
 def test_map_conserves_mass_over_1000_steps(periodic, container):
     """Both stages over 1000 steps: mass to 1e-12, the outside empty."""
-    eq = model(container=container)
-    grid = box(periodic=periodic)
-    state = eq.initial_state(grid, seed=2, noise=1)
-    mass = state.data.sum()
-    result = eq.solve(state, t_range=1000, tracker=None)
-    assert result.data.sum() == pytest.approx(mass, rel=1e-12)
-    inside = eq.inside(grid)
-    if inside is not None:
-        assert not result.data[~inside].any()
+    run_keeping_grains(periodic, container, seed=2, steps=1000)
