@@ -14,8 +14,11 @@ machine affects all candidates alike) and the medians of the per-round ratios:
 2. float32 against float64 (first stage and full step), now and in 0.2.0.
 3. The area disc against the lattice disc (first stage, R = 6).
 4. Single-threaded small grids (32^2, 64^2, R = 6), where sweeps run many grids on
-   worker processes: the full step, the two stages alone, the rest (the solver's
-   loop), and numba's allocations per step, for 0.2.0 and now.
+   worker processes: the full step (now: the map solver's stepper, 200 steps in one
+   call, as a run makes them between two trackers' calls), the two stages alone, the
+   rest (the solver's loop), numba's allocations per step, for 0.2.0 and now; and
+   what one ``eq.solve`` call costs besides its steps (building the stages, py-pde's
+   controller), which a sweep pays once per point.
 5. The readable NumPy twin against the kernel (128^2, R = 6).
 6. With ``--threads 2`` (and NUMBA_NUM_THREADS >= 2), a full step on 2 threads
    against 1 (``--thread-size``, 512^2 by default).
@@ -327,12 +330,13 @@ def rows_small(state, radius, rounds, steps=200) -> str:
     baseline = Baseline(data.shape, radius)
     eq = squares_model(radius)
     ((transfer, diffusion),) = eq.make_stages(state)
-    step = eq.make_steps(state)[0]
+    stepper = pdegran.MapSolver(eq).make_stepper(state)
+    running = state.copy()
 
     result = InTurn(
         {
             "old full": lambda: baseline.steps(data, steps),
-            "new full": lambda: eq.solve(state, t_range=steps, tracker=None),
+            "new full": lambda: stepper(running, 0, steps),
             "old first": lambda: baseline.transfer(data, out),
             "new first": lambda: transfer(data, out),
             "old second": lambda: baseline.diffuse(out),
@@ -342,7 +346,7 @@ def rows_small(state, radius, rounds, steps=200) -> str:
     )
     allocs = {
         "old": allocations_per_call(lambda: baseline.steps(data, 1)),
-        "new": allocations_per_call(lambda: step(data)),
+        "new": allocations_per_call(lambda: stepper(running, 0, 1)),
     }
     rows = []
     for label, key in (("0.2.0", "old"), ("now", "new")):
@@ -356,6 +360,15 @@ def rows_small(state, radius, rounds, steps=200) -> str:
             f"{(full - first - second) * 1e6:>6.1f}us {allocs[key]:>7.1f} "
             f"{ratio:>10.2f}"
         )
+    setup = InTurn(
+        {
+            "solve": lambda: eq.solve(state, t_range=1, tracker=None),
+            "step": lambda: stepper(running, 0, 1),
+        },
+        rounds,
+    )
+    extra = (setup.median("solve") - setup.median("step")) * 1e3
+    rows.append(f"{'':>14} eq.solve costs {extra:.2f} ms besides its steps")
     return "\n".join(rows)
 
 

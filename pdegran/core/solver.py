@@ -8,9 +8,9 @@ pdegran 0.1 and 0.2 used, kept so that ``solver="granular"`` goes on working.
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING
 
+import numba as nb
 import numpy as np
 from pde.solvers.base import SolverBase
 
@@ -22,6 +22,19 @@ if TYPE_CHECKING:
     from pde.fields.base import FieldBase
 
 
+@nb.njit(cache=True)
+def all_finite(data) -> bool:
+    """Whether every value of `data` is finite (x - x is 0 for finite x, else NaN).
+
+    Compiled, since numpy's ``isfinite(data.sum())`` on py-pde's data (a view that
+    skips the ghost cells) costs several microseconds per step on small grids.
+    """
+    nonfinite = data.dtype.type(0)
+    for value in data.flat:
+        nonfinite += value - value
+    return nonfinite == 0
+
+
 class MapSolver(SolverBase):
     """Apply a map model once per unit of time: one step per layer-plate collision.
 
@@ -29,7 +42,8 @@ class MapSolver(SolverBase):
     model provides (:meth:`~pdegran.models.MapPDE.make_steps`, e.g. the numba
     transfer kernel and a real FFT), instead of py-pde's single-step closure: numba's
     nopython mode has no FFT without rocket-fft, and the loop's overhead is a few
-    microseconds per step. The step from t = n applies ``conditions[n % m]``. Its
+    microseconds per step (one ``np.errstate`` per call, a compiled finiteness check
+    per step). The step from t = n applies ``conditions[n % m]``. Its
     :attr:`info` holds the model's parameters (JSON values, so storages save them), the
     unit of time (``"collision"``), the number of steps and what the model reports of
     the last step (for :class:`~pdegran.GranularPDE`, the fraction of sites in Case 2).
@@ -91,16 +105,17 @@ class MapSolver(SolverBase):
             data = state.data
             first = step_index(t_start)
             last = max(first + 1, step_index(t_end))
-            for n in range(first, last):
-                try:  # an overflow stops the run at its step, not as a warning
-                    with np.errstate(over="raise", invalid="raise"):
+            n = first
+            try:  # an overflow stops the run at its step, not as a warning
+                with np.errstate(over="raise", invalid="raise"):
+                    for n in range(first, last):
                         result = steps[n % period](data)
-                except (MapStepError, FloatingPointError) as err:
-                    msg = f"In the step n={n} -> {n + 1}: {err}"
-                    raise type(err)(msg) from err
-                if not math.isfinite(data.sum()):
-                    msg = f"The state became non-finite in the step n={n} -> {n + 1}"
-                    raise FloatingPointError(msg)
+                        if not all_finite(data):
+                            msg = "The state became non-finite"
+                            raise FloatingPointError(msg)
+            except (MapStepError, FloatingPointError) as err:
+                msg = f"In the step n={n} -> {n + 1}: {err}"
+                raise type(err)(msg) from err
             info["steps"] += last - first
             info.update(step_info(result, state))
             logger.debug("Advanced %d steps to t=%d", last - first, last)

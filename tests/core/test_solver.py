@@ -276,3 +276,34 @@ def test_map_solver_is_the_loop_over_the_model_steps_bit_for_bit(state):
         transfer(data)
         diffuse(data)
     np.testing.assert_array_equal(result.data, data)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_all_finite_is_numpys_isfinite_all(rng, dtype):
+    """The compiled check agrees with numpy on views with inf, -inf and nan."""
+    from pdegran.core.solver import all_finite
+
+    full = rng.uniform(-1e3, 1e3, (14, 14)).astype(dtype)
+    data = full[1:-1, 1:-1]  # a view like py-pde's data
+    assert all_finite(data)
+    for bad in (np.inf, -np.inf, np.nan):
+        for _ in range(5):
+            spoiled = full.copy()
+            i, j = rng.integers(0, 14, 2)
+            spoiled[i, j] = bad
+            view = spoiled[1:-1, 1:-1]
+            assert all_finite(view) == bool(np.isfinite(view).all())
+    assert all_finite(np.full((4, 4), np.finfo(dtype).max, dtype))  # finite values
+
+
+def test_a_state_made_non_finite_stops_at_the_step_that_sees_it(small_state):
+    """NaN put in by a tracker at t = 4 stops the run in the step n=4 -> 5."""
+
+    def spoil(state, t):
+        if t == 4:
+            state.data[3, 5] = np.nan
+
+    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=3)
+    tracker = pde.CallbackTracker(spoil, interrupts=1)
+    with pytest.raises(FloatingPointError, match=r"step n=4 -> 5: .*non-finite"):
+        eq.solve(small_state, t_range=10, tracker=tracker)
