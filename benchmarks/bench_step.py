@@ -9,15 +9,18 @@ machine affects all candidates alike) and the medians of the per-round ratios:
    pair in one pass; a step visits 2 N K pairs) and nanoseconds per pair-visit
    (constant when the cost grows as N K). A full step is the solver loop's work for
    one step: 0.2.0's step (its kernel and compiled spectral diffusion on a copy of
-   the state) and the finiteness check, against the model's step
-   (``eq.make_steps``) and the same check; section 4 times ``eq.solve`` itself.
+   the state) and the finiteness check, against the model's compiled loop over
+   steps (``eq.make_loop``, which checks each step); section 4 times the solver's
+   stepper.
 2. float32 against float64 (first stage and full step), now and in 0.2.0.
 3. The area disc against the lattice disc (first stage, R = 6).
 4. Single-threaded small grids (32^2, 64^2, R = 6), where sweeps run many grids on
    worker processes: the full step (now: the map solver's stepper, 200 steps in one
-   call, as a run makes them between two trackers' calls), the two stages alone, the
-   rest (the solver's loop), numba's allocations per step, for 0.2.0 and now; and
-   what one ``eq.solve`` call costs besides its steps (building the stages, py-pde's
+   call, as a run makes them between two trackers' calls), the two stages called
+   alone, the rest (full step minus both: negative where one compiled call of many
+   steps saves the stages' own call overhead), numba's allocations per step in that
+   call (0.2.0: per step, as its loop was in Python), for 0.2.0 and now; and what one
+   ``eq.solve`` call costs besides its steps (building the stages, py-pde's
    controller), which a sweep pays once per point.
 5. The readable NumPy twin against the kernel (128^2, R = 6).
 6. With ``--threads 2`` (and NUMBA_NUM_THREADS >= 2), a full step on 2 threads
@@ -172,6 +175,18 @@ def run_steps(step, data, number):
             raise FloatingPointError
 
 
+def model_steps(eq, state):
+    """The solver's work now: ``run(data, number)`` makes `number` steps through the
+    model's compiled loop (``eq.make_loop``), which checks each for finiteness."""
+    loop = eq.make_loop(state)
+
+    def run(data, number):
+        if loop(data, 0, number)[0] < number:
+            raise FloatingPointError
+
+    return run
+
+
 def squares_model(radius: float) -> pdegran.GranularPDE:
     """The paper's squares condition with radius R."""
     return pdegran.GranularPDE(alpha=3, epsilon=-3, radius=radius)
@@ -198,14 +213,14 @@ def row_stage_and_step(state, radius, rounds) -> str:
     baseline = Baseline(density.shape, radius)
     eq = squares_model(radius)
     stage = TransferStage(density.shape, 1.0, eq.conditions[0])
-    step = eq.make_steps(state)[0]
+    run = model_steps(eq, state)
     steps = max(2, round(0.05 / step_estimate(stage, density)))
     result = InTurn(
         {
             "old first": lambda: baseline.transfer(density, out),
             "new first": lambda: stage(density, out),
             "old full": lambda: baseline.steps(old_data, steps),
-            "new full": lambda: run_steps(step, new_data, steps),
+            "new full": lambda: run(new_data, steps),
         },
         rounds,
     )
@@ -250,15 +265,15 @@ def row_float32(state64, radius, rounds) -> str:
     d64, d32 = state64.data.copy(), state32.data.copy()
     o64, o32 = np.empty_like(d64), np.empty_like(d32)
     steps = max(2, round(0.05 / step_estimate(stage64, d64)))
-    step64, step32 = (eq.make_steps(s)[0] for s in (state64, state32))
+    run64, run32 = (model_steps(eq, s) for s in (state64, state32))
     old64 = Baseline(shape, radius)
     old32 = Baseline(shape, radius, dtype=np.float32)
     result = InTurn(
         {
             "f64 first": lambda: stage64(d64, o64),
             "f32 first": lambda: stage32(d32, o32),
-            "f64 full": lambda: run_steps(step64, d64.copy(), steps),
-            "f32 full": lambda: run_steps(step32, d32.copy(), steps),
+            "f64 full": lambda: run64(d64.copy(), steps),
+            "f32 full": lambda: run32(d32.copy(), steps),
             "old f64 first": lambda: old64.transfer(d64, o64),
             "old f32 first": lambda: old32.transfer(d32, o32),
             "old f64 full": lambda: old64.steps(d64.copy(), steps),
@@ -319,8 +334,30 @@ def table_small(rounds, sizes=(32, 64), radius=6.0):
     try:
         for size in sizes:
             print(rows_small(patterned_state(size), radius, rounds))
+        print(row_fixed_cost(rounds))
     finally:
         nb.set_num_threads(threads)
+
+
+def row_fixed_cost(rounds, size=8, radius=1.5, steps=200) -> str:
+    """What a step costs with almost no work: 8^2, R = 1.5 (K = 8)."""
+    grid = pde.CartesianGrid([[0, size], [0, size]], size, periodic=True)
+    eq = squares_model(radius)
+    state = eq.initial_state(grid, seed=0)
+    stepper = pdegran.MapSolver(eq).make_stepper(state)
+    baseline, data = Baseline(state.data.shape, radius), state.data.copy()
+    result = InTurn(
+        {
+            "old": lambda: baseline.steps(data, steps),
+            "new": lambda: stepper(state, 0, steps),
+        },
+        rounds,
+    )
+    old, new = (result.median(key) / steps * 1e6 for key in ("old", "new"))
+    return (
+        f"{'':>14} fixed cost of a step ({size}^2, R = {radius:g}): {new:.1f} us, "
+        f"0.2.0 {old:.1f} us ({result.ratio('new', 'old'):.2f}x)"
+    )
 
 
 def rows_small(state, radius, rounds, steps=200) -> str:
@@ -346,7 +383,7 @@ def rows_small(state, radius, rounds, steps=200) -> str:
     )
     allocs = {
         "old": allocations_per_call(lambda: baseline.steps(data, 1)),
-        "new": allocations_per_call(lambda: stepper(running, 0, 1)),
+        "new": allocations_per_call(lambda: stepper(running, 0, steps), 3) / steps,
     }
     rows = []
     for label, key in (("0.2.0", "old"), ("now", "new")):
@@ -357,7 +394,7 @@ def rows_small(state, radius, rounds, steps=200) -> str:
         rows.append(
             f"{data.shape[0]:>5}^2 {label:>6} {full * 1e6:>8.1f}us "
             f"{first * 1e6:>7.1f}us {second * 1e6:>7.1f}us "
-            f"{(full - first - second) * 1e6:>6.1f}us {allocs[key]:>7.1f} "
+            f"{(full - first - second) * 1e6:>6.1f}us {allocs[key]:>7.2f} "
             f"{ratio:>10.2f}"
         )
     setup = InTurn(
@@ -399,13 +436,13 @@ def table_threads(threads: int, rounds: int, size: int = 512):
         return
     state = patterned_state(size)
     eq = squares_model(6.0)
-    step = eq.make_steps(state)[0]
+    steps_of_model = model_steps(eq, state)
     data = state.data.copy()
     steps = max(2, round(2e6 / size**2))
 
     def run(number):
         nb.set_num_threads(number)
-        run_steps(step, data, steps)
+        steps_of_model(data, steps)
 
     try:
         candidates = {"1": lambda: run(1), "n": lambda: run(threads)}
@@ -446,7 +483,7 @@ def loop_registers() -> dict:
 
     cond = Condition(alpha=3, epsilon=-3, radius=6, c=0.7)
     stage = TransferStage((64, 64), 1.0, cond)
-    padded, weight, lower, demand, result = stage._work
+    padded, weight, lower, demand, result, _ = stage._work
     di, dj, weights = stage._disc
     args = {
         "_sum_lower": (padded, 6, 0, di, dj, weights, 0.7, lower[0], demand[0]),

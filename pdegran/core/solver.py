@@ -8,7 +8,7 @@ pdegran 0.1 and 0.2 used, kept so that ``solver="granular"`` goes on working.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numba as nb
 import numpy as np
@@ -38,12 +38,13 @@ def all_finite(data) -> bool:
 class MapSolver(SolverBase):
     """Apply a map model once per unit of time: one step per layer-plate collision.
 
-    The solver builds its own stepper, a Python loop over the compiled steps that the
-    model provides (:meth:`~pdegran.models.MapPDE.make_steps`, e.g. the numba
-    transfer kernel and a real FFT), instead of py-pde's single-step closure: numba's
-    nopython mode has no FFT without rocket-fft, and the loop's overhead is a few
-    microseconds per step (one ``np.errstate`` per call, a compiled finiteness check
-    per step). The step from t = n applies ``conditions[n % m]``. Its
+    The solver builds its own stepper instead of py-pde's single-step closure: the
+    model's compiled loop over whole steps where it has one
+    (:meth:`~pdegran.models.MapPDE.make_loop`; :class:`~pdegran.GranularPDE` with
+    the spectral diffusion on a periodic grid), which makes all the steps between two
+    trackers' calls in one call; otherwise a Python loop over the model's compiled
+    steps (:meth:`~pdegran.models.MapPDE.make_steps`), which checks every step for
+    non-finite values. The step from t = n applies ``conditions[n % m]``. Its
     :attr:`info` holds the model's parameters (JSON values, so storages save them), the
     unit of time (``"collision"``), the number of steps and what the model reports of
     the last step (for :class:`~pdegran.GranularPDE`, the fraction of sites in Case 2).
@@ -91,11 +92,13 @@ class MapSolver(SolverBase):
             least one step) and returns the time reached
         """
         check_time_step(dt)
-        steps = self.pde.make_steps(state)
+        loop = self.pde.make_loop(state)
+        steps = self.pde.make_steps(state) if loop is None else None
+        if loop is None:
+            loop = self._python_loop(steps)
         self.info.update(dt=1.0, steps=0, dt_adaptive=False, stochastic=False)
         self.info["backend"] = "numba"
         self.info.update(dict.fromkeys(self.pde.step_info(0, state)))
-        period = len(steps)
         info = self.info
         step_info = self.pde.step_info
         logger = self._logger
@@ -105,23 +108,36 @@ class MapSolver(SolverBase):
             data = state.data
             first = step_index(t_start)
             last = max(first + 1, step_index(t_end))
-            n = first
-            try:  # an overflow stops the run at its step, not as a warning
-                with np.errstate(over="raise", invalid="raise"):
-                    for n in range(first, last):
-                        result = steps[n % period](data)
-                        if not all_finite(data):
-                            msg = "The state became non-finite"
-                            raise FloatingPointError(msg)
-            except (MapStepError, FloatingPointError) as err:
-                msg = f"In the step n={n} -> {n + 1}: {err}"
-                raise type(err)(msg) from err
+            with np.errstate(over="raise", invalid="raise"):  # an overflow stops
+                made, result = loop(data, first, last)
+            if made < last - first:
+                n = first + made
+                msg = f"In the step n={n} -> {n + 1}: The state became non-finite"
+                raise FloatingPointError(msg)
             info["steps"] += last - first
             info.update(step_info(result, state))
             logger.debug("Advanced %d steps to t=%d", last - first, last)
             return float(last)
 
         return stepper
+
+    @staticmethod
+    def _python_loop(steps: list[Callable]) -> Callable:
+        """A loop over the model's steps in Python, as ``MapPDE.make_loop`` gives."""
+        period = len(steps)
+
+        def loop(data: np.ndarray, first: int, last: int) -> tuple[int, Any]:
+            for n in range(first, last):
+                try:
+                    result = steps[n % period](data)
+                except (MapStepError, FloatingPointError) as err:
+                    msg = f"In the step n={n} -> {n + 1}: {err}"
+                    raise type(err)(msg) from err
+                if not all_finite(data):
+                    return n - first, result
+            return last - first, result
+
+        return loop
 
 
 class GranularMapSolver(MapSolver):

@@ -5,7 +5,9 @@ parameters for one step form a condition (a frozen dataclass derived from
 :class:`MapCondition`); a model holds one or more and applies them in turn, so the step
 from t = n to n + 1 applies ``conditions[n % len(conditions)]`` with n absolute. The
 model builds, for a given state, one compiled step per condition
-(:meth:`MapPDE.make_steps`); :class:`~pdegran.MapSolver` loops over them.
+(:meth:`MapPDE.make_steps`), and may build a compiled loop over many steps
+(:meth:`MapPDE.make_loop`); :class:`~pdegran.MapSolver` runs the loop, or else the
+steps in turn.
 """
 
 from __future__ import annotations
@@ -304,6 +306,26 @@ class MapPDE(PatternModel, PDEBase):
             list: for each condition a function ``step(data) -> result`` that advances
             the data by one collision in place; `result` goes to :meth:`step_info`
         """
+
+    def make_loop(
+        self, state: FieldBase
+    ) -> Callable[[np.ndarray, int, int], tuple[int, Any]] | None:
+        """Many steps in one compiled call, or None (the default).
+
+        The solver prefers it to calling the steps of :meth:`make_steps` in turn,
+        whose results it must equal bit for bit.
+
+        Args:
+            state (:class:`~pde.fields.base.FieldBase`): An example of the state
+
+        Returns:
+            callable or None: ``loop(data, first, last) -> (steps, result)`` that
+            makes the steps n = first .. last - 1 on the data in place and returns the
+            number of steps that kept the data finite and the `result` of the last
+            step made (for :meth:`step_info`); a step that makes the data non-finite
+            (n = first + steps) ends the loop
+        """
+        return None
 
     def step_info(self, result: Any, state: FieldBase) -> dict[str, Any]:
         """What the solver's info records of the last step's `result`."""

@@ -12,7 +12,7 @@ module                    what it holds
 ``diffusion``             the second stage and its methods, a subpackage
                           (:class:`DiffusionStage`, :func:`diffuse`)
 ``stability``             linear stability of the flat layer (:func:`flat_onset`)
-``_transfer_kernel``      the compiled first stage (numba; arrays and scalars only)
+``_transfer_kernel``      the compiled first stage and loop over steps (numba)
 ``_transfer_numpy``       its readable NumPy twin
 ========================= ==============================================================
 """

@@ -26,7 +26,7 @@ The kernel is type-generic: a float32 density gives a float32 kernel, since ever
 constant and scalar it uses has the density's type (numba would promote the arithmetic
 to float64 on a single float64 scalar or literal).
 
-Variants are compiled from the same code by :func:`transfer_kernel`, specialised
+Variants are compiled from the same code by :func:`map_kernel`, specialised
 on what is fixed: the lattice disc (unit weights; the mobility enters through a table
 of ``alpha / K M(k / K)`` for the K + 1 possible counts, so the kernel evaluates no
 power) and the area disc (each neighbour weighted by its covered fraction; the status
@@ -40,6 +40,15 @@ S(N(r)) is then per site: the lattice table has a row per size K(r) that occurs,
 indexed per site, and the area disc divides by the site's own S(N(r)). Sites outside
 compute values that are thrown away (nothing exceeds their +inf, so none is in Case 2)
 and are set to zero at the end.
+
+The compiled entry, :func:`map_steps_paper` and its variants, runs whole steps of the
+map: the transfer, and where the second stage is the compiled spectral diffusion
+(``diffusion/_spectral_kernel.py``) that too, with a finiteness check per step, so
+that a run makes many steps in one call and allocates nothing per step. Without
+``diffuse`` it makes one transfer, which is how the first stage runs alone. One
+compiled function serves both, so a variant compiles once. Numba's disk cache is
+invalidated by changes to this file, not to the spectral kernel it calls: the tests
+hold the steps made here to the stages run one by one, bit for bit.
 """
 
 from __future__ import annotations
@@ -51,6 +60,7 @@ from typing import TYPE_CHECKING
 import numba as nb
 import numpy as np
 
+from .diffusion._spectral_kernel import diffuse_spectral
 from .functions import compiled_function, paper_mobility, paper_slope
 
 if TYPE_CHECKING:
@@ -157,6 +167,11 @@ def _site_area_scale(lower, scale_args, i, j):
     return lower  # zero: a site with no lower neighbour inside sends nothing
 
 
+@nb.njit(inline="always")
+def _no_spectral_diffusion(density, factor, spectrum, axes, threads):
+    """In a domain the second stage runs in Python (DCT or container methods)."""
+
+
 _weigh = _unit_weight
 _site_scale = _table_scale
 _mark_domain = _periodic_domain
@@ -257,20 +272,19 @@ def _gather_higher(padded, weight, pad, i, di, dj, weights, c, gain):
             gain[j] = total
 
 
-@nb.njit(parallel=True, cache=True, fastmath=FASTMATH, error_model="numpy")
-def transfer_paper(density, out, work, disc, c, scale_args, domain):
-    """Apply the grain transfer to `density`, writing into `out` (which may be it).
-
-    This is the paper's G and M on the lattice disc; :func:`transfer_kernel` compiles
-    the same code for other functions and the area disc.
+@nb.njit(inline="always")
+def _transfer(state, work, disc, c, scale_args, domain):
+    """Apply the grain transfer to `state` in place (inlined into the entry, whose
+    loops over lines it parallelises).
 
     Args:
-        density, out: The density before and after, of shape (n0, n1) (axis 0 is x)
-        work: Work arrays (padded, weight, lower, demand, result): the padded density
-            and each site's outflow per unit of G, of shape (n0 + 2 pad, n1 + 2 pad)
-            with pad the disc's reach; each site's S(N<) / dx^2, its sum of weighted
-            G and its new density, of shape (n0, n1) (contiguous, unlike `out` may
-            be, so that the sweeps along axis 1 vectorise)
+        state: The density, of shape (n0, n1) (axis 0 is x), contiguous
+        work: Work arrays (padded, weight, lower, demand, result, emptied): the
+            padded density and each site's outflow per unit of G, of shape
+            (n0 + 2 pad, n1 + 2 pad) with pad the disc's reach; each site's
+            S(N<) / dx^2, its sum of weighted G and its new density, of shape
+            (n0, n1); the number of Case-2 sites of each line (int64, of shape n0,
+            so that no parallel reduction allocates)
         disc: The disc's offsets (di along axis 0, dj along axis 1), their number a
             multiple of 4, and their weights
         c: Parameter of G
@@ -287,23 +301,22 @@ def transfer_paper(density, out, work, disc, c, scale_args, domain):
     All floating point arrays and scalars have the density's type.
     Returns the number of sites in Case 2 (all their grains leave).
     """
-    padded, weight, lower, demand, result = work
+    padded, weight, lower, demand, result, emptied = work
     di, dj, weights = disc
-    n0, n1 = density.shape
+    n0, n1 = state.shape
     pad = (padded.shape[0] - n0) // 2
-    for i in nb.prange(n0):
+    for i in range(n0):  # a copy: not worth a parallel region
         for j in range(n1):
-            padded[pad + i, pad + j] = density[i, j]
+            padded[pad + i, pad + j] = state[i, j]
     fill_halo(padded, pad)
     _mark_domain(padded, domain, padded.dtype.type(np.inf))  # never lower
 
     # pass 1: each site's total demand decides how much leaves it; `weight` is its
     # outflow per unit of G, so that the neighbour r' receives weight * G
-    case2 = 0
     for k in nb.prange(n0):
         i = nb.int64(k)  # prange's index is unsigned: one signature of each helper
         _sum_lower(padded, pad, i, di, dj, weights, c, lower[i], demand[i])
-        case2 += _settle(
+        emptied[i] = _settle(
             padded, weight, pad, i, lower[i], demand[i], scale_args, result[i]
         )
     fill_halo(weight, pad)
@@ -314,9 +327,60 @@ def transfer_paper(density, out, work, disc, c, scale_args, domain):
         i = nb.int64(k)
         _gather_higher(padded, weight, pad, i, di, dj, weights, c, result[i])
         for j in range(n1):
-            out[i, j] = result[i, j]
-    _clear_domain(out, domain)
+            state[i, j] = result[i, j]
+    _clear_domain(state, domain)
+    case2 = 0
+    for i in range(n0):
+        case2 += emptied[i]
     return case2
+
+
+@nb.njit(inline="always")
+def _all_finite(state):
+    """Whether every value is finite (x - x is 0 for finite x, NaN otherwise)."""
+    nonfinite = state.dtype.type(0)
+    for i in range(state.shape[0]):
+        for j in range(state.shape[1]):
+            nonfinite += state[i, j] - state[i, j]
+    return nonfinite == 0
+
+
+@nb.njit(parallel=True, cache=True, fastmath=FASTMATH, error_model="numpy")
+def map_steps_paper(state, first, last, period, conditions, diffuse, threads):
+    """Make the steps n = first .. last - 1 of the map on `state`, in place.
+
+    This is the paper's G and M on the lattice disc; :func:`map_kernel` compiles the
+    same code for other functions and the area disc.
+
+    Args:
+        state: The density, of shape (n0, n1) (axis 0 is x), contiguous
+        first, last: The steps to make; step n applies conditions[n % period]
+        period: 1 or 2, the number of conditions that alternate
+        conditions: Two conditions (the same one twice if period is 1), each as
+            (transfer, diffusion): the transfer's (work, disc, c, scale_args,
+            domain), see :func:`_transfer`, and the spectral diffusion's
+            (factor, spectrum, axes), see ``diffuse_spectral`` (placeholders of
+            those types without `diffuse`)
+        diffuse: Whether a step diffuses after the transfer (else it transfers only)
+        threads: Number of threads of the transforms
+
+    All floating point arrays and scalars have the density's type.
+    Returns (steps, case2, finite): the number of steps that kept the state finite
+    and of the sites in Case 2 (all their grains leave) in the last step made;
+    `finite` is False if the state became non-finite in the step first + steps,
+    which ends the loop.
+    """
+    case2 = 0
+    for n in range(first, last):
+        transfer_args, diffusion_args = conditions[n % period]
+        work, disc, c, scale_args, domain = transfer_args
+        case2 = _transfer(state, work, disc, c, scale_args, domain)
+        if diffuse:
+            factor, spectrum, axes = diffusion_args
+            diffuse_spectral(state, factor, spectrum, axes, threads)
+        if not _all_finite(state):
+            return n - first, case2, False
+    return last - first, case2, True
 
 
 def _specialise(
@@ -339,6 +403,7 @@ def _specialise(
     if domain:
         namespace["_mark_domain"] = _mark_outside
         namespace["_clear_domain"] = _clear_outside
+        namespace["diffuse_spectral"] = _no_spectral_diffusion
 
     def copy(dispatcher, name, **options):
         func = types.FunctionType(dispatcher.py_func.__code__, namespace, name)
@@ -356,14 +421,15 @@ def _specialise(
     namespace["_site_scale"] = copy(scales[area, domain], "scale")
     for helper in (_sum_lower, _settle, _gather_higher):
         namespace[helper.__name__] = copy(helper, helper.__name__)
-    return copy(transfer_paper, name, cache=cache)
+    namespace["_transfer"] = copy(_transfer, "transfer")
+    return copy(map_steps_paper, name, cache=cache)
 
 
 @functools.cache
-def transfer_kernel(
+def map_kernel(
     slope: Callable, mobility: Callable, disc: str, *, domain: bool = False
 ) -> Callable:
-    """The compiled first stage for these functions and this disc.
+    """The compiled map steps (:func:`map_steps_paper`) for these functions and disc.
 
     The paper's functions use kernels cached on disk; others compile once per process.
 
@@ -375,13 +441,13 @@ def transfer_kernel(
         domain (bool): Whether the grid has walls or a container (cells outside)
 
     Returns:
-        callable: the kernel, with the arguments of :func:`transfer_paper`
+        callable: the kernel, with the arguments of :func:`map_steps_paper`
     """
     area = disc == "area"
     paper = slope is paper_slope and (mobility is paper_mobility or not area)
     if paper and not area and not domain:
-        return transfer_paper
-    name = f"transfer_{disc}{'_domain' if domain else ''}{'_paper' if paper else ''}"
+        return map_steps_paper
+    name = f"map_steps_{disc}{'_domain' if domain else ''}{'_paper' if paper else ''}"
     return _specialise(
         name, cache=paper, slope=slope, mobility=mobility, area=area, domain=domain
     )

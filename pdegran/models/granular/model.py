@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+import numba as nb
 import numpy as np
 
 from ... import paper
@@ -405,6 +406,42 @@ class GranularPDE(MapPDE):
             return step
 
         return [make_step(*stages) for stages in self.make_stages(state)]
+
+    def make_loop(self, state: ScalarField) -> Callable | None:
+        """Many steps in one compiled call, where the kernel can make them.
+
+        That is where the second stage of every condition is a spectral diffusion
+        on a periodic grid, one or two conditions alternate and they share the disc
+        kind. The loop's steps are those of :meth:`make_steps`, bit for bit.
+
+        Args:
+            state (:class:`~pde.fields.ScalarField`): An example of the density
+
+        Returns:
+            callable or None: ``loop(data, first, last) -> (steps, case2)``, see
+            :meth:`~pdegran.models.MapPDE.make_loop`
+        """
+        stages = self.make_stages(state)
+        diffusion = [diffuse.kernel_args() for _, diffuse in stages]
+        kernels = {transfer.kernel for transfer, _ in stages}
+        if len(stages) > 2 or None in diffusion or len(kernels) > 1:
+            return None
+        conditions = tuple(
+            (transfer.kernel_args(), args)
+            for (transfer, _), args in zip(stages, diffusion, strict=True)
+        )
+        period, (kernel,) = len(conditions), kernels
+        pair = conditions * (2 // period)  # the kernel takes two
+        work = np.empty(state.data.shape, state.data.dtype)  # contiguous
+
+        def loop(data: np.ndarray, first: int, last: int) -> tuple[int, int]:
+            work[...] = data
+            threads = nb.get_num_threads()
+            steps, case2, _ = kernel(work, first, last, period, pair, True, threads)
+            data[...] = work
+            return steps, case2
+
+        return loop
 
     def step_info(self, result: int, state: ScalarField) -> dict[str, Any]:
         """The fraction of the sites inside that are in Case 2 at the last step."""

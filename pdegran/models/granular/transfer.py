@@ -21,7 +21,7 @@ from ...core.validation import (
     check_periodic,
     check_slope_range,
 )
-from ._transfer_kernel import transfer_kernel
+from ._transfer_kernel import map_kernel
 from .condition import Condition
 from .disc import check_disc, make_disc
 from .domain import Domain
@@ -106,6 +106,7 @@ class TransferStage:
         padded_shape = (shape[0] + 2 * self.pad, shape[1] + 2 * self.pad)
         work = (padded_shape, padded_shape, shape, shape, shape)
         self._work = tuple(np.empty(size, self.dtype) for size in work)
+        self._work += (np.empty(shape[0], np.int64),)  # Case-2 sites per line
         disc, scalar = self.disc, self.dtype.type
         weights = disc.weights.astype(self.dtype)
         self._disc = (disc.di, disc.dj, weights)
@@ -131,7 +132,12 @@ class TransferStage:
             self._scale_args = (alpha, epsilon, size)
         self._slope = python_function(slope)
         self._domain_args = self.domain.kernel_args()
-        self._kernel = transfer_kernel(slope, mobility, disc_kind, domain=walled)
+        self._kernel = map_kernel(slope, mobility, disc_kind, domain=walled)
+        self._state = np.empty(self.shape, self.dtype)  # contiguous, for the kernel
+        # the kernel's diffusion arguments, unused by a transfer alone (their types)
+        complex_type = np.result_type(self.dtype, np.complex64)
+        unused = np.zeros((1, 1), self.dtype), np.zeros((1, 1), complex_type)
+        self._no_diffusion = (*unused, np.arange(2))
 
     def check_range(self, density: np.ndarray) -> None:
         """Refuse a density so large that the sums of slopes could overflow.
@@ -160,6 +166,17 @@ class TransferStage:
         # beyond float32's range every demand exceeds what a site holds anyway
         return np.minimum(table, np.finfo(self.dtype).max).astype(self.dtype)
 
+    @property
+    def kernel(self) -> Callable:
+        """callable: the compiled map steps of this disc and these functions
+        (``_transfer_kernel.map_steps_paper`` or a variant)"""
+        return self._kernel
+
+    def kernel_args(self) -> tuple:
+        """The kernel's arguments of this transfer (work arrays, disc, c, scale,
+        domain)."""
+        return self._work, self._disc, self._c, self._scale_args, self._domain_args
+
     def __call__(self, density: np.ndarray, out: np.ndarray | None = None) -> int:
         """Apply the transfer to `density` (which may be `out` itself).
 
@@ -174,17 +191,12 @@ class TransferStage:
         """
         if out is None:
             out = density
-        return int(
-            self._kernel(
-                density,
-                out,
-                self._work,
-                self._disc,
-                self._c,
-                self._scale_args,
-                self._domain_args,
-            )
-        )
+        state = self._state
+        state[...] = density
+        alone = (self.kernel_args(), self._no_diffusion)
+        case2 = self._kernel(state, 0, 1, 1, (alone, alone), False, 1)[1]
+        out[...] = state
+        return int(case2)
 
 
 def _apply_transfer(

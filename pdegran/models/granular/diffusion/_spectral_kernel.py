@@ -11,23 +11,11 @@ compile on a cold cache. Loops replace array expressions for the same reason.
 from __future__ import annotations
 
 import numba as nb
-import numpy as np
 import rocket_fft
-from numba.extending import overload
-
-
-def _empty_spectrum(shape, density):
-    """An empty complex array of `shape` with the precision of `density`."""
-
-
-@overload(_empty_spectrum)
-def _empty_spectrum_impl(shape, density):
-    complex_type = np.complex64 if density.dtype == nb.float32 else np.complex128
-    return lambda shape, density: np.empty(shape, complex_type)
 
 
 @nb.njit(cache=True)
-def diffuse_spectral(density, factor, threads):
+def diffuse_spectral(density, factor, spectrum, axes, threads):
     """Multiply the real FFT of `density` by `factor` and transform back, in place.
 
     Args:
@@ -35,12 +23,14 @@ def diffuse_spectral(density, factor, threads):
             overwritten
         factor: exp(-D t_d k^2) on the real-FFT grid, of shape (n0, n1 // 2 + 1) and
             the density's type
+        spectrum: Work array of the shape of `factor`, complex128 for a float64
+            density and complex64 for float32
+        axes: The array [0, 1] (int64); with `spectrum`, given so that the map's
+            loop over steps allocates nothing
         threads: Number of threads of the transforms (DUCC0 shares the lines out,
             so the result is the same for any number)
     """
     n0, n1 = density.shape
-    spectrum = _empty_spectrum(factor.shape, density)
-    axes = np.arange(2)
     rocket_fft.r2c(density, spectrum, axes, True, 1.0, threads)
     for i in range(factor.shape[0]):
         for j in range(factor.shape[1]):

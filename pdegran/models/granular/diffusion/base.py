@@ -79,6 +79,11 @@ class DiffusionMethod(ABC):
         self.inside = inside
         self.check_domain()
 
+    def kernel_args(self) -> tuple | None:
+        """The arrays with which the map's compiled loop over steps diffuses, as
+        ``diffuse_spectral`` takes them; None where the method runs in Python."""
+        return None
+
     @property
     def walls(self) -> bool:
         """bool: whether an axis has walls (is not periodic)"""

@@ -48,6 +48,9 @@ class FourierDiffusion(DiffusionMethod):
         super().__init__(shape, dx, diffusion, **kwargs)
         symbol = self.walled_symbol() if self.walls else self.symbol()
         self._factor = np.exp(diffusion * symbol).astype(self.dtype, copy=False)
+        complex_type = np.result_type(self.dtype, np.complex64)
+        self._spectrum = np.empty(self._factor.shape, complex_type)  # work arrays
+        self._axes = np.arange(2)
 
     @abstractmethod
     def symbol(self) -> np.ndarray:
@@ -57,10 +60,15 @@ class FourierDiffusion(DiffusionMethod):
     def walled_symbol(self) -> np.ndarray:
         """The symbol on a grid with walls, in the layout of its transform."""
 
+    def kernel_args(self) -> tuple[np.ndarray, ...] | None:
+        """The arrays of the compiled transforms (factor, spectrum, axes) on a
+        periodic grid; None with walls, whose transforms run in Python."""
+        return None if self.walls else (self._factor, self._spectrum, self._axes)
+
     def __call__(self, density: np.ndarray) -> None:
         """Diffuse `density` in place (in the density's type)."""
         if not self.walls:  # compiled transforms
-            diffuse_spectral(density, self._factor, nb.get_num_threads())
+            diffuse_spectral(density, *self.kernel_args(), nb.get_num_threads())
             return
         spectrum = forward_transform(density, self.periodic) * self._factor
         density[...] = inverse_transform(spectrum, self.periodic, self.shape)

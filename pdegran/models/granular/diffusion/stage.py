@@ -81,6 +81,11 @@ class DiffusionStage:
         """Refuse, before running, a state that the method is known to fail on."""
         self.method.check_state(density)
 
+    def kernel_args(self) -> tuple | None:
+        """The method's arrays for the map's compiled loop over steps; None where
+        the stage does not run there (a method in Python, or no diffusion)."""
+        return self.method.kernel_args() if self.diffusion > 0 else None
+
     def __call__(self, density: np.ndarray) -> None:
         """Diffuse `density` in place."""
         if self.diffusion > 0:
