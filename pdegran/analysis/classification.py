@@ -121,19 +121,37 @@ class PatternClass:
         return {1: "peaks", -1: "cells"}.get(self.spot_sign)
 
 
-def _stripe_coherence(spec: _Spectrum, shape, wavelength: float) -> float:
-    """Gradient-energy weighted coherence of the structure tensor."""
+def _smoothed_and_gradients(
+    spec: _Spectrum, shape: tuple[int, int], wavelength: float
+) -> np.ndarray:
+    """The data smoothed by :data:`SMOOTHING` wavelengths, and its gradient (x, y).
+
+    Returns:
+        :class:`~numpy.ndarray`: the stack (3, n0, n1) of the three fields, from one
+        inverse transform (see ``_smooth``)
+    """
     smoothed = spec.transform * _gauss(spec, SMOOTHING * wavelength)
-    gx = fft.irfft2(1j * spec.kx * smoothed, s=shape)
-    gy = fft.irfft2(1j * spec.ky * smoothed, s=shape)
-    sigma = COHERENCE_WINDOW * wavelength
-    jxx = _smooth(gx * gx, spec, sigma)
-    jyy = _smooth(gy * gy, spec, sigma)
-    jxy = _smooth(gx * gy, spec, sigma)
-    energy = np.sum(jxx + jyy)
+    stack = np.stack([smoothed, 1j * spec.kx * smoothed, 1j * spec.ky * smoothed])
+    return fft.irfft2(stack, s=shape, axes=(-2, -1))
+
+
+def _stripe_coherence(
+    gx: np.ndarray, gy: np.ndarray, spec: _Spectrum, wavelength: float
+) -> float:
+    """Gradient-energy weighted coherence of the structure tensor.
+
+    The tensor's coherence needs only jxx - jyy and jxy, and smoothing is linear, so
+    two fields are smoothed instead of three; the trace's sum is the gradient energy,
+    which the smoothing (gain 1 at k = 0) keeps.
+    """
+    energy = np.sum(gx * gx + gy * gy)
     if energy <= 0:
         return 0.0
-    return float(np.sum(np.hypot(jxx - jyy, 2 * jxy)) / energy)
+    sigma = COHERENCE_WINDOW * wavelength
+    jxx_jyy, jxy2 = _smooth(
+        np.stack([gx * gx - gy * gy, 2 * gx * gy]), spec, (sigma, sigma)
+    )
+    return float(np.sum(np.hypot(jxx_jyy, jxy2)) / energy)
 
 
 def _bond_order(
@@ -150,17 +168,19 @@ def _bond_order(
     if len(points) < 7:
         return 0.0, 0.0
     if periodic:
-        tree = cKDTree(np.mod(points, box), boxsize=box)
-        distance, idx = tree.query(np.mod(points, box), k=7)
+        wrapped = np.mod(points, box)
+        distance, idx = cKDTree(wrapped, boxsize=box).query(wrapped, k=7)
     else:
         distance, idx = cKDTree(points).query(points, k=7)
         edge = np.minimum(points, box - points).min(axis=1)
+    # the bond angles to the six nearest neighbours, of which psi4 takes four
+    d = points[idx[:, 1:]] - points[:, None, :]
+    if periodic:
+        d -= box * np.round(d / box)
+    theta = np.arctan2(d[..., 1], d[..., 0])
     result = []
     for n in (4, 6):
-        d = points[idx[:, 1 : n + 1]] - points[:, None, :]
-        if periodic:
-            d -= box * np.round(d / box)
-        order = np.abs(np.exp(1j * n * np.arctan2(d[..., 1], d[..., 0])).mean(axis=1))
+        order = np.abs(np.exp(1j * n * theta[:, :n]).mean(axis=1))
         if not periodic:
             order = order[distance[:, n] < edge]
         result.append(float(np.mean(order)) if order.size else 0.0)
@@ -170,8 +190,10 @@ def _bond_order(
 def _skewness(data: np.ndarray) -> float:
     """Sample skewness of the values of `data` (0 for constant data)."""
     dev = data - data.mean()
-    var = np.mean(dev**2)
-    return float(np.mean(dev**3) / var**1.5) if var > 0 else 0.0
+    dev2 = dev * dev
+    var = np.mean(dev2)
+    # dev2 * dev, not dev**3: numpy's power takes the slow generic path for 3
+    return float(np.mean(dev2 * dev) / var**1.5) if var > 0 else 0.0
 
 
 def _coverage(data: np.ndarray, spec: _Spectrum, wavelength: float) -> float:
@@ -183,26 +205,30 @@ def _coverage(data: np.ndarray, spec: _Spectrum, wavelength: float) -> float:
 
 
 def _spots(
-    data: np.ndarray,
-    spec: _Spectrum,
+    smoothed: np.ndarray,
     spacing: np.ndarray,
     wavelength: float,
+    skewness: float,
     *,
     periodic: bool = True,
 ) -> tuple[int, float, float, int]:
     """Lattice order of the spots and the sign that forms the better lattice.
 
+    Args:
+        smoothed (:class:`~numpy.ndarray`): The data smoothed by :data:`SMOOTHING`
+        spacing (:class:`~numpy.ndarray`): The grid spacing along both axes
+        wavelength (float): The pattern's dominant wavelength
+        skewness (float): The skewness of the data, which picks the sign
+        periodic (bool): Whether the bonds wrap around the box
+
     Returns:
         tuple: sign (+1 maxima, -1 minima), psi4, psi6 and number of spots of that sign
     """
-    smoothed = fft.irfft2(
-        spec.transform * _gauss(spec, SMOOTHING * wavelength), s=data.shape
-    )
     size = tuple(
         max(3, round(SPOT_NEIGHBOURHOOD * wavelength / h) | 1) for h in spacing
     )
     level = SPOT_LEVEL * smoothed.std()
-    box = np.array(data.shape) * spacing
+    box = np.array(smoothed.shape) * spacing
     results = {}
     for sign in (1, -1):
         points = _extrema(sign * smoothed, size, level) * spacing
@@ -210,7 +236,7 @@ def _spots(
     order = {s: max(r[0], r[1]) for s, r in results.items()}
     # spots are the sharp, isolated extrema, towards which the field is skewed; when
     # those do not form a lattice, the other sign is taken if it does better
-    sign = 1 if _skewness(data) >= 0 else -1
+    sign = 1 if skewness >= 0 else -1
     if order[sign] < ORDER_THRESHOLD and order[-sign] > order[sign]:
         sign = -sign
     return (sign, *results[sign])
@@ -255,15 +281,17 @@ def classify(field, *, inside=None) -> PatternClass:
         return PatternClass("disordered", np.inf, amplitude, 0.0, 0.0, 0.0, 1.0, 0)
     wavelength = 2 * np.pi / k_peak
     coverage = _coverage(data, spec, wavelength)
-    coherence = _stripe_coherence(spec, data.shape, wavelength)
+    smoothed, gx, gy = _smoothed_and_gradients(spec, data.shape, wavelength)
+    coherence = _stripe_coherence(gx, gy, spec, wavelength)
+    skewness = _skewness(data)
     sign, psi4, psi6, n_spots = _spots(
-        data, spec, spacing, wavelength, periodic=periodic
+        smoothed, spacing, wavelength, skewness, periodic=periodic
     )
 
     kind: PatternKind
     if coverage < LOCALIZED_COVERAGE:
         kind = "localized"
-        sign = 1 if _skewness(data) >= 0 else -1
+        sign = 1 if skewness >= 0 else -1
     elif coherence >= STRIPE_COHERENCE:
         kind = "stripes"
     elif psi6 >= ORDER_THRESHOLD and psi6 > psi4:

@@ -10,6 +10,7 @@ classification and the oscillon finder.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -148,38 +149,81 @@ def _field_data(field, inside=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]
 
 
 @dataclass(frozen=True)
+class _Modes:
+    """The wave vectors of the half-plane FFT of one grid, with what depends on them."""
+
+    kx: np.ndarray
+    ky: np.ndarray
+    kmag: np.ndarray
+    kmag2: np.ndarray  # kmag**2, the exponent of every Gaussian filter
+    weight: np.ndarray  # 2 for the modes with a conjugate partner outside, else 1
+    dk: float
+    k_min: float  # smallest wave number considered a pattern
+    shell: np.ndarray  # index of the shell of width dk that each mode lies in
+
+
+@functools.lru_cache(maxsize=16)
+def _modes(shape: tuple[int, int], spacing: tuple[float, float]) -> _Modes:
+    """The modes of a grid, computed once: the analysis runs many times on each grid."""
+    kx, ky = wavevectors(shape, spacing, real=True)
+    weight = np.full(kx.shape[1], 2.0)
+    weight[0] = 1.0
+    if shape[1] % 2 == 0:
+        weight[-1] = 1.0  # the Nyquist column has no partner either
+    kmag = np.hypot(kx, ky)
+    shortest = min(n * h for n, h in zip(shape, spacing, strict=True))
+    dk = 2 * np.pi / shortest
+    modes = _Modes(
+        kx=kx,
+        ky=ky,
+        kmag=kmag,
+        kmag2=kmag * kmag,
+        weight=weight,
+        dk=dk,
+        k_min=MIN_REPEATS * dk,
+        shell=np.rint(kmag / dk).astype(int),
+    )
+    for array in (kx, ky, modes.kmag, modes.kmag2, weight, modes.shell):
+        array.setflags(write=False)  # shared by every later call on this grid
+    return modes
+
+
+@dataclass(frozen=True)
 class _Spectrum:
     """Power of all modes of the half-plane FFT with their wave vectors."""
 
     power: np.ndarray  # power of each rfft mode, counting its conjugate partner
-    kx: np.ndarray
-    ky: np.ndarray
-    kmag: np.ndarray
-    dk: float
-    k_min: float  # smallest wave number considered a pattern
+    modes: _Modes
     transform: np.ndarray  # rfft2 of the mean-free data
+
+    @property
+    def kx(self) -> np.ndarray:
+        return self.modes.kx
+
+    @property
+    def ky(self) -> np.ndarray:
+        return self.modes.ky
+
+    @property
+    def kmag(self) -> np.ndarray:
+        return self.modes.kmag
+
+    @property
+    def dk(self) -> float:
+        return self.modes.dk
+
+    @property
+    def k_min(self) -> float:
+        return self.modes.k_min
 
 
 def _spectrum(data: np.ndarray, spacing: np.ndarray) -> _Spectrum:
     """Half-plane power spectrum of mean-free data, normalised to the variance."""
     nx, ny = data.shape
+    modes = _modes(data.shape, tuple(float(h) for h in spacing))
     transform = fft.rfft2(data - data.mean())
-    weight = np.full(transform.shape[1], 2.0)
-    weight[0] = 1.0
-    if ny % 2 == 0:
-        weight[-1] = 1.0  # the Nyquist column has no partner either
-    power = np.abs(transform) ** 2 * weight / (nx * ny) ** 2
-    kx, ky = wavevectors(data.shape, spacing, real=True)
-    lengths = np.array(data.shape) * spacing
-    return _Spectrum(
-        power=power,
-        kx=kx,
-        ky=ky,
-        kmag=np.hypot(kx, ky),
-        dk=2 * np.pi / lengths.min(),
-        k_min=MIN_REPEATS * 2 * np.pi / lengths.min(),
-        transform=transform,
-    )
+    power = np.abs(transform) ** 2 * modes.weight / (nx * ny) ** 2
+    return _Spectrum(power=power, modes=modes, transform=transform)
 
 
 def _peak_shell(spec: _Spectrum) -> tuple[np.ndarray, np.ndarray, float]:
@@ -188,7 +232,7 @@ def _peak_shell(spec: _Spectrum) -> tuple[np.ndarray, np.ndarray, float]:
     Returns:
         tuple: bin centres, radial power and k_peak (0 if there is no power)
     """
-    index = np.rint(spec.kmag / spec.dk).astype(int)
+    index = spec.modes.shell
     radial = np.bincount(index.ravel(), spec.power.ravel())
     k = spec.dk * np.arange(len(radial))
     candidates = np.where(k >= spec.k_min - spec.dk / 2, radial, 0.0)
@@ -279,14 +323,26 @@ def is_flat(field, *, inside=None) -> bool:
     return _is_flat(_field_data(field, inside)[0])
 
 
-def _gauss(spec: _Spectrum, sigma: float) -> np.ndarray:
-    """Fourier-space Gaussian kernel of width `sigma` (grid coordinates)."""
-    return np.exp(-0.5 * (sigma * spec.kmag) ** 2)
+def _gauss(spec: _Spectrum, sigma) -> np.ndarray:
+    """Fourier-space Gaussian kernel of width `sigma` (grid coordinates).
+
+    A sequence of widths gives a stack of kernels, one per width.
+    """
+    sigma = np.asarray(sigma, dtype=float)
+    coefficient = (-0.5 * sigma * sigma)[..., None, None]
+    return np.exp(coefficient * spec.modes.kmag2)
 
 
-def _smooth(data: np.ndarray, spec: _Spectrum, sigma: float) -> np.ndarray:
-    """Periodic Gaussian smoothing of `data` on the grid of `spec`."""
-    return fft.irfft2(fft.rfft2(data) * _gauss(spec, sigma), s=data.shape)
+def _smooth(data: np.ndarray, spec: _Spectrum, sigma) -> np.ndarray:
+    """Periodic Gaussian smoothing of `data` on the grid of `spec`.
+
+    `data` may be a stack of fields (m, n0, n1) with one width per field, smoothed by
+    one pair of transforms: each call of scipy's FFT costs tens of microseconds besides
+    the transform on the small grids of the trackers.
+    """
+    axes = (-2, -1)
+    transform = fft.rfft2(data, axes=axes) * _gauss(spec, sigma)
+    return fft.irfft2(transform, s=data.shape[-2:], axes=axes)
 
 
 def _extrema(values: np.ndarray, size: tuple[int, int], level: float) -> np.ndarray:
@@ -298,25 +354,24 @@ def _extrema(values: np.ndarray, size: tuple[int, int], level: float) -> np.ndar
     is_max = (values == ndimage.maximum_filter(values, size=size, mode="wrap")) & (
         values > level
     )
-    labels, n = ndimage.label(is_max)
-    if n == 0:
+    first = np.flatnonzero(is_max)
+    if first.size == 0:
         return np.empty((0, 2))
-    # plateaus give several equal maxima next to each other: keep one per group
-    _, first = np.unique(labels.ravel(), return_index=True)
-    cells = np.array(np.unravel_index(first[1:], values.shape))
-    positions = cells.astype(float)
+    # plateaus give several equal maxima next to each other: keep one per group (the
+    # first in raster order); labelling is needed only where maxima touch
+    if (is_max[1:] & is_max[:-1]).any() or (is_max[:, 1:] & is_max[:, :-1]).any():
+        labels = ndimage.label(is_max)[0].ravel()[first]
+        first = first[np.unique(labels, return_index=True)[1]]
+    shape = np.array(values.shape)[:, None]
+    cells = np.array(np.unravel_index(first, values.shape))
     centre = values[cells[0], cells[1]]
-    for axis, length in enumerate(values.shape):
-        shift = np.zeros((2, 1), dtype=int)
-        shift[axis] = 1
-        up = (cells + shift) % np.array(values.shape)[:, None]
-        down = (cells - shift) % np.array(values.shape)[:, None]
-        v_up, v_down = values[up[0], up[1]], values[down[0], down[1]]
-        curvature = v_up + v_down - 2 * centre
-        safe = np.where(curvature < 0, curvature, -1.0)
-        offset = np.where(curvature < 0, (v_down - v_up) / (2 * safe), 0.0)
-        positions[axis] = np.mod(positions[axis] + np.clip(offset, -0.5, 0.5), length)
-    return positions.T
+    up, down = (cells + 1) % shape, (cells - 1) % shape
+    v_up = np.array([values[up[0], cells[1]], values[cells[0], up[1]]])
+    v_down = np.array([values[down[0], cells[1]], values[cells[0], down[1]]])
+    curvature = v_up + v_down - 2 * centre
+    safe = np.where(curvature < 0, curvature, -1.0)
+    offset = np.where(curvature < 0, (v_down - v_up) / (2 * safe), 0.0)
+    return np.mod(cells + np.clip(offset, -0.5, 0.5), shape).T
 
 
 __all__ = [
