@@ -135,23 +135,50 @@ def _smoothed_and_gradients(
     return fft.irfft2(stack, s=shape, axes=(-2, -1))
 
 
+def _local_averages(
+    data: np.ndarray,
+    gx: np.ndarray,
+    gy: np.ndarray,
+    spec: _Spectrum,
+    wavelength: float,
+) -> np.ndarray:
+    """The amplitude envelope and the structure tensor's jxx - jyy and 2 jxy.
+
+    The envelope is the local deviation from the background averaged over
+    :data:`ENVELOPE_WINDOW`, the tensor's components the products of the gradient
+    averaged over :data:`COHERENCE_WINDOW`. The coherence needs only these two
+    components of the tensor, and smoothing is linear, so two fields are smoothed
+    instead of three; all three averages come from one pair of transforms.
+
+    Returns:
+        :class:`~numpy.ndarray`: the stack (3, n0, n1) of envelope, jxx - jyy, 2 jxy
+    """
+    stack = np.stack([np.abs(data - np.median(data)), gx * gx - gy * gy, 2 * gx * gy])
+    windows = np.array([ENVELOPE_WINDOW, COHERENCE_WINDOW, COHERENCE_WINDOW])
+    return _smooth(stack, spec, windows * wavelength)
+
+
+def _coverage(envelope: np.ndarray) -> float:
+    """Fraction of the area where the amplitude envelope exceeds its half maximum."""
+    return float(np.mean(envelope >= COVERAGE_LEVEL * envelope.max()))
+
+
 def _stripe_coherence(
-    gx: np.ndarray, gy: np.ndarray, spec: _Spectrum, wavelength: float
+    gx: np.ndarray, gy: np.ndarray, anisotropy: np.ndarray, shear: np.ndarray
 ) -> float:
     """Gradient-energy weighted coherence of the structure tensor.
 
-    The tensor's coherence needs only jxx - jyy and jxy, and smoothing is linear, so
-    two fields are smoothed instead of three; the trace's sum is the gradient energy,
-    which the smoothing (gain 1 at k = 0) keeps.
+    Args:
+        gx (:class:`~numpy.ndarray`): The gradient along x
+        gy (:class:`~numpy.ndarray`): The gradient along y
+        anisotropy (:class:`~numpy.ndarray`): The tensor's jxx - jyy
+        shear (:class:`~numpy.ndarray`): The tensor's 2 jxy
     """
+    # the trace's sum, which smoothing (gain 1 at k = 0) keeps
     energy = np.sum(gx * gx + gy * gy)
     if energy <= 0:
         return 0.0
-    sigma = COHERENCE_WINDOW * wavelength
-    jxx_jyy, jxy2 = _smooth(
-        np.stack([gx * gx - gy * gy, 2 * gx * gy]), spec, (sigma, sigma)
-    )
-    return float(np.sum(np.hypot(jxx_jyy, jxy2)) / energy)
+    return float(np.sum(np.hypot(anisotropy, shear)) / energy)
 
 
 def _bond_order(
@@ -180,10 +207,11 @@ def _bond_order(
     theta = np.arctan2(d[..., 1], d[..., 0])
     result = []
     for n in (4, 6):
-        order = np.abs(np.exp(1j * n * theta[:, :n]).mean(axis=1))
+        # sums over sizes: numpy's mean costs more than the sum on so few values
+        order = np.abs(np.exp(1j * n * theta[:, :n]).sum(axis=1) / n)
         if not periodic:
             order = order[distance[:, n] < edge]
-        result.append(float(np.mean(order)) if order.size else 0.0)
+        result.append(float(order.sum() / order.size) if order.size else 0.0)
     return result[0], result[1]
 
 
@@ -194,14 +222,6 @@ def _skewness(data: np.ndarray) -> float:
     var = np.mean(dev2)
     # dev2 * dev, not dev**3: numpy's power takes the slow generic path for 3
     return float(np.mean(dev2 * dev) / var**1.5) if var > 0 else 0.0
-
-
-def _coverage(data: np.ndarray, spec: _Spectrum, wavelength: float) -> float:
-    """Fraction of the area where the amplitude envelope exceeds its half maximum."""
-    envelope = _smooth(
-        np.abs(data - np.median(data)), spec, ENVELOPE_WINDOW * wavelength
-    )
-    return float(np.mean(envelope >= COVERAGE_LEVEL * envelope.max()))
 
 
 def _spots(
@@ -229,17 +249,21 @@ def _spots(
     )
     level = SPOT_LEVEL * smoothed.std()
     box = np.array(smoothed.shape) * spacing
-    results = {}
-    for sign in (1, -1):
+
+    def lattice(sign: int) -> tuple[float, float, int]:
         points = _extrema(sign * smoothed, size, level) * spacing
-        results[sign] = (*_bond_order(points, box, periodic=periodic), len(points))
-    order = {s: max(r[0], r[1]) for s, r in results.items()}
+        return (*_bond_order(points, box, periodic=periodic), len(points))
+
     # spots are the sharp, isolated extrema, towards which the field is skewed; when
-    # those do not form a lattice, the other sign is taken if it does better
+    # those do not form a lattice, the other sign is taken if it does better (so it
+    # is looked at only then)
     sign = 1 if skewness >= 0 else -1
-    if order[sign] < ORDER_THRESHOLD and order[-sign] > order[sign]:
-        sign = -sign
-    return (sign, *results[sign])
+    result = lattice(sign)
+    if max(result[:2]) < ORDER_THRESHOLD:
+        other = lattice(-sign)
+        if max(other[:2]) > max(result[:2]):
+            sign, result = -sign, other
+    return (sign, *result)
 
 
 def classify(field, *, inside=None) -> PatternClass:
@@ -280,9 +304,10 @@ def classify(field, *, inside=None) -> PatternClass:
     if k_peak == 0:  # all variation is longer than the box allows for a pattern
         return PatternClass("disordered", np.inf, amplitude, 0.0, 0.0, 0.0, 1.0, 0)
     wavelength = 2 * np.pi / k_peak
-    coverage = _coverage(data, spec, wavelength)
     smoothed, gx, gy = _smoothed_and_gradients(spec, data.shape, wavelength)
-    coherence = _stripe_coherence(gx, gy, spec, wavelength)
+    envelope, anisotropy, shear = _local_averages(data, gx, gy, spec, wavelength)
+    coverage = _coverage(envelope)
+    coherence = _stripe_coherence(gx, gy, anisotropy, shear)
     skewness = _skewness(data)
     sign, psi4, psi6, n_spots = _spots(
         smoothed, spacing, wavelength, skewness, periodic=periodic

@@ -345,15 +345,34 @@ def _smooth(data: np.ndarray, spec: _Spectrum, sigma) -> np.ndarray:
     return fft.irfft2(transform, s=data.shape[-2:], axes=axes)
 
 
+def _running_max(values: np.ndarray, width: int) -> np.ndarray:
+    """Maximum over the periodic window of odd `width` around each row of `values`.
+
+    The window is doubled until it spans the largest power of two up to `width`; two
+    overlapping such windows cover `width`. A few whole-array maxima, instead of
+    scipy's scan of every line, which dominates on the small grids of the trackers.
+    """
+    n, half = len(values), width // 2
+    result = values[np.arange(-half, n + half) % n]
+    span = 1
+    while 2 * span <= width:
+        result = np.maximum(result[:-span], result[span:])
+        span *= 2
+    return np.maximum(result[:n], result[width - span : width - span + n])
+
+
+def _maximum_filter(values: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """``ndimage.maximum_filter(values, size, mode="wrap")`` for odd sizes."""
+    return _running_max(_running_max(values, size[0]).T, size[1]).T
+
+
 def _extrema(values: np.ndarray, size: tuple[int, int], level: float) -> np.ndarray:
     """Positions (m, 2), in cell units, of the local maxima of `values` above `level`.
 
     Each maximum is refined to sub-cell accuracy by a parabola through it and its two
     neighbours along each axis, so that bond angles are not quantised by the grid.
     """
-    is_max = (values == ndimage.maximum_filter(values, size=size, mode="wrap")) & (
-        values > level
-    )
+    is_max = (values == _maximum_filter(values, size)) & (values > level)
     first = np.flatnonzero(is_max)
     if first.size == 0:
         return np.empty((0, 2))
