@@ -130,8 +130,9 @@ def _smoothed_and_gradients(
         :class:`~numpy.ndarray`: the stack (3, n0, n1) of the three fields, from one
         inverse transform (see ``_smooth``)
     """
-    smoothed = spec.transform * _gauss(spec, SMOOTHING * wavelength)
-    stack = np.stack([smoothed, 1j * spec.kx * smoothed, 1j * spec.ky * smoothed])
+    stack = np.empty((3, *spec.transform.shape), dtype=complex)
+    np.multiply(spec.transform, _gauss(spec, SMOOTHING * wavelength), out=stack[0])
+    np.multiply(stack[0], spec.modes.gradient, out=stack[1:])
     return fft.irfft2(stack, s=shape, axes=(-2, -1))
 
 
@@ -153,7 +154,10 @@ def _local_averages(
     Returns:
         :class:`~numpy.ndarray`: the stack (3, n0, n1) of envelope, jxx - jyy, 2 jxy
     """
-    stack = np.stack([np.abs(data - np.median(data)), gx * gx - gy * gy, 2 * gx * gy])
+    stack = np.empty((3, *data.shape))
+    np.abs(data - np.median(data), out=stack[0])
+    np.subtract(gx * gx, gy * gy, out=stack[1])
+    np.multiply(2 * gx, gy, out=stack[2])
     windows = np.array([ENVELOPE_WINDOW, COHERENCE_WINDOW, COHERENCE_WINDOW])
     return _smooth(stack, spec, windows * wavelength)
 
@@ -178,7 +182,10 @@ def _stripe_coherence(
     energy = np.sum(gx * gx + gy * gy)
     if energy <= 0:
         return 0.0
-    return float(np.sum(np.hypot(anisotropy, shear)) / energy)
+    # the root of the sum of squares, not np.hypot, which guards against an overflow
+    # that these values cannot reach at twice the cost
+    magnitude = np.sqrt(anisotropy * anisotropy + shear * shear)
+    return float(np.sum(magnitude) / energy)
 
 
 def _bond_order(

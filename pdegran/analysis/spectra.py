@@ -156,6 +156,7 @@ class _Modes:
     ky: np.ndarray
     kmag: np.ndarray
     kmag2: np.ndarray  # kmag**2, the exponent of every Gaussian filter
+    gradient: np.ndarray  # (i kx, i ky), the Fourier factors of the gradient
     weight: np.ndarray  # 2 for the modes with a conjugate partner outside, else 1
     dk: float
     k_min: float  # smallest wave number considered a pattern
@@ -178,12 +179,13 @@ def _modes(shape: tuple[int, int], spacing: tuple[float, float]) -> _Modes:
         ky=ky,
         kmag=kmag,
         kmag2=kmag * kmag,
+        gradient=np.stack([1j * kx, 1j * ky]),
         weight=weight,
         dk=dk,
         k_min=MIN_REPEATS * dk,
         shell=np.rint(kmag / dk).astype(int),
     )
-    for array in (kx, ky, modes.kmag, modes.kmag2, weight, modes.shell):
+    for array in (kx, ky, kmag, modes.kmag2, modes.gradient, weight, modes.shell):
         array.setflags(write=False)  # shared by every later call on this grid
     return modes
 
