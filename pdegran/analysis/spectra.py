@@ -331,8 +331,11 @@ def _gauss(spec: _Spectrum, sigma) -> np.ndarray:
     A sequence of widths gives a stack of kernels, one per width.
     """
     sigma = np.asarray(sigma, dtype=float)
-    coefficient = (-0.5 * sigma * sigma)[..., None, None]
-    return np.exp(coefficient * spec.modes.kmag2)
+    exponent = (-0.5 * sigma * sigma)[..., None, None] * spec.modes.kmag2
+    # numpy's vector exp takes a slow path for each result below the normal range,
+    # most modes of the wide filters (6x the cost); a kernel of 1e-304 instead of less
+    # changes nothing at double precision
+    return np.exp(np.maximum(exponent, -700.0))
 
 
 def _smooth(data: np.ndarray, spec: _Spectrum, sigma) -> np.ndarray:
