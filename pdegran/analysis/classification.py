@@ -182,10 +182,33 @@ def _stripe_coherence(
     energy = np.sum(gx * gx + gy * gy)
     if energy <= 0:
         return 0.0
-    # the root of the sum of squares, not np.hypot, which guards against an overflow
-    # that these values cannot reach at twice the cost
-    magnitude = np.sqrt(anisotropy * anisotropy + shear * shear)
-    return float(np.sum(magnitude) / energy)
+    # np.hypot: the squares of the tensor overflow for fields near ANALYSIS_LIMIT
+    return float(np.sum(np.hypot(anisotropy, shear)) / energy)
+
+
+PAIRWISE_POINTS = 48
+"""int: Up to this many spots, their nearest neighbours are found among all pairs,
+which costs less than building a k-d tree (a third at 13 spots; even at about 60)."""
+
+
+def _neighbours(
+    points: np.ndarray, box: np.ndarray, *, periodic: bool = True
+) -> tuple[np.ndarray, np.ndarray]:
+    """Distances and indices (m, 7) of each point's six nearest points, itself first.
+
+    Distances wrap around the box if `periodic`.
+    """
+    if len(points) > PAIRWISE_POINTS:
+        if periodic:
+            wrapped = np.mod(points, box)
+            return cKDTree(wrapped, boxsize=box).query(wrapped, k=7)
+        return cKDTree(points).query(points, k=7)
+    d = points[None, :, :] - points[:, None, :]
+    if periodic:
+        d -= box * np.round(d / box)
+    squared = d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1]
+    idx = np.argsort(squared, axis=1, kind="stable")[:, :7]
+    return np.sqrt(np.take_along_axis(squared, idx, axis=1)), idx
 
 
 def _bond_order(
@@ -201,11 +224,8 @@ def _bond_order(
     """
     if len(points) < 7:
         return 0.0, 0.0
-    if periodic:
-        wrapped = np.mod(points, box)
-        distance, idx = cKDTree(wrapped, boxsize=box).query(wrapped, k=7)
-    else:
-        distance, idx = cKDTree(points).query(points, k=7)
+    distance, idx = _neighbours(points, box, periodic=periodic)
+    if not periodic:
         edge = np.minimum(points, box - points).min(axis=1)
     # the bond angles to the six nearest neighbours, of which psi4 takes four
     d = points[idx[:, 1:]] - points[:, None, :]
