@@ -163,9 +163,10 @@ class _Modes:
     shell: np.ndarray  # index of the shell of width dk that each mode lies in
 
 
-@functools.lru_cache(maxsize=16)
+@functools.lru_cache(maxsize=4)
 def _modes(shape: tuple[int, int], spacing: tuple[float, float]) -> _Modes:
-    """The modes of a grid, computed once: the analysis runs many times on each grid."""
+    """The modes of a grid, computed once: the trackers analyse one grid many times
+    (a few grids are kept; at 2048^2 one takes 150 MB)."""
     kx, ky = wavevectors(shape, spacing, real=True)
     weight = np.full(kx.shape[1], 2.0)
     weight[0] = 1.0
@@ -351,7 +352,8 @@ def _smooth(data: np.ndarray, spec: _Spectrum, sigma) -> np.ndarray:
 
 
 def _running_max(values: np.ndarray, width: int) -> np.ndarray:
-    """Maximum over the periodic window of odd `width` around each row of `values`.
+    """Maximum over the periodic window of odd `width` centred on each index of the
+    first axis of `values`.
 
     The window is doubled until it spans the largest power of two up to `width`; two
     overlapping such windows cover `width`. A few whole-array maxima, instead of
