@@ -155,8 +155,10 @@ def _local_averages(
         :class:`~numpy.ndarray`: the stack (3, n0, n1) of envelope, jxx - jyy, 2 jxy
     """
     stack = np.empty((3, *data.shape))
-    np.abs(data - np.median(data), out=stack[0])
-    np.subtract(gx * gx, gy * gy, out=stack[1])
+    np.subtract(data, np.median(data), out=stack[0])
+    np.abs(stack[0], out=stack[0])
+    np.multiply(gx, gx, out=stack[1])
+    stack[1] -= gy * gy
     np.multiply(2 * gx, gy, out=stack[2])
     windows = np.array([ENVELOPE_WINDOW, COHERENCE_WINDOW, COHERENCE_WINDOW])
     return _smooth(stack, spec, windows * wavelength)

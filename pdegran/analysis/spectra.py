@@ -332,11 +332,12 @@ def _gauss(spec: _Spectrum, sigma) -> np.ndarray:
     A sequence of widths gives a stack of kernels, one per width.
     """
     sigma = np.asarray(sigma, dtype=float)
-    exponent = (-0.5 * sigma * sigma)[..., None, None] * spec.modes.kmag2
+    kernel = (-0.5 * sigma * sigma)[..., None, None] * spec.modes.kmag2
     # numpy's vector exp takes a slow path for each result below the normal range,
     # most modes of the wide filters (6x the cost); a kernel of 1e-304 instead of less
     # changes nothing at double precision
-    return np.exp(np.maximum(exponent, -700.0))
+    np.maximum(kernel, -700.0, out=kernel)
+    return np.exp(kernel, out=kernel)  # in place: fewer fresh pages on large grids
 
 
 def _smooth(data: np.ndarray, spec: _Spectrum, sigma) -> np.ndarray:
@@ -347,7 +348,8 @@ def _smooth(data: np.ndarray, spec: _Spectrum, sigma) -> np.ndarray:
     the transform on the small grids of the trackers.
     """
     axes = (-2, -1)
-    transform = fft.rfft2(data, axes=axes) * _gauss(spec, sigma)
+    transform = fft.rfft2(data, axes=axes)
+    transform *= _gauss(spec, sigma)
     return fft.irfft2(transform, s=data.shape[-2:], axes=axes)
 
 
