@@ -121,19 +121,96 @@ class PatternClass:
         return {1: "peaks", -1: "cells"}.get(self.spot_sign)
 
 
-def _stripe_coherence(spec: _Spectrum, shape, wavelength: float) -> float:
-    """Gradient-energy weighted coherence of the structure tensor."""
-    smoothed = spec.transform * _gauss(spec, SMOOTHING * wavelength)
-    gx = fft.irfft2(1j * spec.kx * smoothed, s=shape)
-    gy = fft.irfft2(1j * spec.ky * smoothed, s=shape)
-    sigma = COHERENCE_WINDOW * wavelength
-    jxx = _smooth(gx * gx, spec, sigma)
-    jyy = _smooth(gy * gy, spec, sigma)
-    jxy = _smooth(gx * gy, spec, sigma)
-    energy = np.sum(jxx + jyy)
+def _smoothed_and_gradients(
+    spec: _Spectrum, shape: tuple[int, int], wavelength: float
+) -> np.ndarray:
+    """The data smoothed by :data:`SMOOTHING` wavelengths, and its gradient (x, y).
+
+    Returns:
+        :class:`~numpy.ndarray`: the stack (3, n0, n1) of the three fields, from one
+        inverse transform (see ``_smooth``)
+    """
+    stack = np.empty((3, *spec.transform.shape), dtype=complex)
+    np.multiply(spec.transform, _gauss(spec, SMOOTHING * wavelength), out=stack[0])
+    np.multiply(stack[0], spec.modes.gradient, out=stack[1:])
+    return fft.irfft2(stack, s=shape, axes=(-2, -1))
+
+
+def _local_averages(
+    data: np.ndarray,
+    gx: np.ndarray,
+    gy: np.ndarray,
+    spec: _Spectrum,
+    wavelength: float,
+) -> np.ndarray:
+    """The amplitude envelope and the structure tensor's jxx - jyy and 2 jxy.
+
+    The envelope is the local deviation from the background averaged over
+    :data:`ENVELOPE_WINDOW`, the tensor's components the products of the gradient
+    averaged over :data:`COHERENCE_WINDOW`. The coherence needs only these two
+    components of the tensor, and smoothing is linear, so two fields are smoothed
+    instead of three; all three averages come from one pair of transforms.
+
+    Returns:
+        :class:`~numpy.ndarray`: the stack (3, n0, n1) of envelope, jxx - jyy, 2 jxy
+    """
+    stack = np.empty((3, *data.shape))
+    np.subtract(data, np.median(data), out=stack[0])
+    np.abs(stack[0], out=stack[0])
+    np.multiply(gx, gx, out=stack[1])
+    stack[1] -= gy * gy
+    np.multiply(2 * gx, gy, out=stack[2])
+    windows = np.array([ENVELOPE_WINDOW, COHERENCE_WINDOW, COHERENCE_WINDOW])
+    return _smooth(stack, spec, windows * wavelength)
+
+
+def _coverage(envelope: np.ndarray) -> float:
+    """Fraction of the area where the amplitude envelope exceeds its half maximum."""
+    return float(np.mean(envelope >= COVERAGE_LEVEL * envelope.max()))
+
+
+def _stripe_coherence(
+    gx: np.ndarray, gy: np.ndarray, anisotropy: np.ndarray, shear: np.ndarray
+) -> float:
+    """Gradient-energy weighted coherence of the structure tensor.
+
+    Args:
+        gx (:class:`~numpy.ndarray`): The gradient along x
+        gy (:class:`~numpy.ndarray`): The gradient along y
+        anisotropy (:class:`~numpy.ndarray`): The tensor's jxx - jyy
+        shear (:class:`~numpy.ndarray`): The tensor's 2 jxy
+    """
+    # the trace's sum, which smoothing (gain 1 at k = 0) keeps
+    energy = np.sum(gx * gx + gy * gy)
     if energy <= 0:
         return 0.0
-    return float(np.sum(np.hypot(jxx - jyy, 2 * jxy)) / energy)
+    # np.hypot: the squares of the tensor overflow for fields near ANALYSIS_LIMIT
+    return float(np.sum(np.hypot(anisotropy, shear)) / energy)
+
+
+PAIRWISE_POINTS = 48
+"""int: Up to this many spots, their nearest neighbours are found among all pairs,
+which costs less than building a k-d tree (a third at 13 spots; even at about 60)."""
+
+
+def _neighbours(
+    points: np.ndarray, box: np.ndarray, *, periodic: bool = True
+) -> tuple[np.ndarray, np.ndarray]:
+    """Distances and indices (m, 7) of each point's six nearest points, itself first.
+
+    Distances wrap around the box if `periodic`.
+    """
+    if len(points) > PAIRWISE_POINTS:
+        if periodic:
+            wrapped = np.mod(points, box)
+            return cKDTree(wrapped, boxsize=box).query(wrapped, k=7)
+        return cKDTree(points).query(points, k=7)
+    d = points[None, :, :] - points[:, None, :]
+    if periodic:
+        d -= box * np.round(d / box)
+    squared = d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1]
+    idx = np.argsort(squared, axis=1, kind="stable")[:, :7]
+    return np.sqrt(np.take_along_axis(squared, idx, axis=1)), idx
 
 
 def _bond_order(
@@ -149,71 +226,73 @@ def _bond_order(
     """
     if len(points) < 7:
         return 0.0, 0.0
-    if periodic:
-        tree = cKDTree(np.mod(points, box), boxsize=box)
-        distance, idx = tree.query(np.mod(points, box), k=7)
-    else:
-        distance, idx = cKDTree(points).query(points, k=7)
+    distance, idx = _neighbours(points, box, periodic=periodic)
+    if not periodic:
         edge = np.minimum(points, box - points).min(axis=1)
+    # the bond angles to the six nearest neighbours, of which psi4 takes four
+    d = points[idx[:, 1:]] - points[:, None, :]
+    if periodic:
+        d -= box * np.round(d / box)
+    theta = np.arctan2(d[..., 1], d[..., 0])
     result = []
     for n in (4, 6):
-        d = points[idx[:, 1 : n + 1]] - points[:, None, :]
-        if periodic:
-            d -= box * np.round(d / box)
-        order = np.abs(np.exp(1j * n * np.arctan2(d[..., 1], d[..., 0])).mean(axis=1))
+        # sums over sizes: numpy's mean costs more than the sum on so few values
+        order = np.abs(np.exp(1j * n * theta[:, :n]).sum(axis=1) / n)
         if not periodic:
             order = order[distance[:, n] < edge]
-        result.append(float(np.mean(order)) if order.size else 0.0)
+        result.append(float(order.sum() / order.size) if order.size else 0.0)
     return result[0], result[1]
 
 
 def _skewness(data: np.ndarray) -> float:
     """Sample skewness of the values of `data` (0 for constant data)."""
     dev = data - data.mean()
-    var = np.mean(dev**2)
-    return float(np.mean(dev**3) / var**1.5) if var > 0 else 0.0
-
-
-def _coverage(data: np.ndarray, spec: _Spectrum, wavelength: float) -> float:
-    """Fraction of the area where the amplitude envelope exceeds its half maximum."""
-    envelope = _smooth(
-        np.abs(data - np.median(data)), spec, ENVELOPE_WINDOW * wavelength
-    )
-    return float(np.mean(envelope >= COVERAGE_LEVEL * envelope.max()))
+    dev2 = dev * dev
+    var = np.mean(dev2)
+    # dev2 * dev, not dev**3: numpy's power takes the slow generic path for 3
+    return float(np.mean(dev2 * dev) / var**1.5) if var > 0 else 0.0
 
 
 def _spots(
-    data: np.ndarray,
-    spec: _Spectrum,
+    smoothed: np.ndarray,
     spacing: np.ndarray,
     wavelength: float,
+    skewness: float,
     *,
     periodic: bool = True,
 ) -> tuple[int, float, float, int]:
     """Lattice order of the spots and the sign that forms the better lattice.
 
+    Args:
+        smoothed (:class:`~numpy.ndarray`): The data smoothed by :data:`SMOOTHING`
+        spacing (:class:`~numpy.ndarray`): The grid spacing along both axes
+        wavelength (float): The pattern's dominant wavelength
+        skewness (float): The skewness of the data, which picks the sign
+        periodic (bool): Whether the bonds wrap around the box
+
     Returns:
         tuple: sign (+1 maxima, -1 minima), psi4, psi6 and number of spots of that sign
     """
-    smoothed = fft.irfft2(
-        spec.transform * _gauss(spec, SMOOTHING * wavelength), s=data.shape
-    )
     size = tuple(
         max(3, round(SPOT_NEIGHBOURHOOD * wavelength / h) | 1) for h in spacing
     )
     level = SPOT_LEVEL * smoothed.std()
-    box = np.array(data.shape) * spacing
-    results = {}
-    for sign in (1, -1):
+    box = np.array(smoothed.shape) * spacing
+
+    def lattice(sign: int) -> tuple[float, float, int]:
         points = _extrema(sign * smoothed, size, level) * spacing
-        results[sign] = (*_bond_order(points, box, periodic=periodic), len(points))
-    order = {s: max(r[0], r[1]) for s, r in results.items()}
+        return (*_bond_order(points, box, periodic=periodic), len(points))
+
     # spots are the sharp, isolated extrema, towards which the field is skewed; when
-    # those do not form a lattice, the other sign is taken if it does better
-    sign = 1 if _skewness(data) >= 0 else -1
-    if order[sign] < ORDER_THRESHOLD and order[-sign] > order[sign]:
-        sign = -sign
-    return (sign, *results[sign])
+    # those do not form a lattice, the other sign is taken if it does better (so it
+    # is looked at only then)
+    sign = 1 if skewness >= 0 else -1
+    result = lattice(sign)
+    if max(result[:2]) < ORDER_THRESHOLD:
+        other = lattice(-sign)
+        if max(other[:2]) > max(result[:2]):
+            sign, result = -sign, other
+    return (sign, *result)
 
 
 def classify(field, *, inside=None) -> PatternClass:
@@ -254,16 +333,19 @@ def classify(field, *, inside=None) -> PatternClass:
     if k_peak == 0:  # all variation is longer than the box allows for a pattern
         return PatternClass("disordered", np.inf, amplitude, 0.0, 0.0, 0.0, 1.0, 0)
     wavelength = 2 * np.pi / k_peak
-    coverage = _coverage(data, spec, wavelength)
-    coherence = _stripe_coherence(spec, data.shape, wavelength)
+    smoothed, gx, gy = _smoothed_and_gradients(spec, data.shape, wavelength)
+    envelope, anisotropy, shear = _local_averages(data, gx, gy, spec, wavelength)
+    coverage = _coverage(envelope)
+    coherence = _stripe_coherence(gx, gy, anisotropy, shear)
+    skewness = _skewness(data)
     sign, psi4, psi6, n_spots = _spots(
-        data, spec, spacing, wavelength, periodic=periodic
+        smoothed, spacing, wavelength, skewness, periodic=periodic
     )
 
     kind: PatternKind
     if coverage < LOCALIZED_COVERAGE:
         kind = "localized"
-        sign = 1 if _skewness(data) >= 0 else -1
+        sign = 1 if skewness >= 0 else -1
     elif coherence >= STRIPE_COHERENCE:
         kind = "stripes"
     elif psi6 >= ORDER_THRESHOLD and psi6 > psi4:
