@@ -133,11 +133,13 @@ class TransferStage:
         self._slope = python_function(slope)
         self._domain_args = self.domain.kernel_args()
         self._kernel = map_kernel(slope, mobility, disc_kind, domain=walled)
-        self._state = np.empty(self.shape, self.dtype)  # contiguous, for the kernel
-        # the kernel's diffusion arguments, unused by a transfer alone (their types)
+        # a transfer alone: one step without diffusion, whose arguments are
+        # placeholders of their types
         complex_type = np.result_type(self.dtype, np.complex64)
         unused = np.zeros((1, 1), self.dtype), np.zeros((1, 1), complex_type)
-        self._no_diffusion = (*unused, np.arange(2))
+        alone = (self.kernel_args(), (*unused, np.arange(2)))
+        self._alone = (alone, alone)
+        self._state: np.ndarray | None = None  # contiguous, where `out` is not
 
     def check_range(self, density: np.ndarray) -> None:
         """Refuse a density so large that the sums of slopes could overflow.
@@ -191,11 +193,16 @@ class TransferStage:
         """
         if out is None:
             out = density
-        state = self._state
-        state[...] = density
-        alone = (self.kernel_args(), self._no_diffusion)
-        case2 = self._kernel(state, 0, 1, 1, (alone, alone), False, 1)[1]
-        out[...] = state
+        state = out
+        if not out.flags.c_contiguous:
+            if self._state is None:
+                self._state = np.empty(self.shape, self.dtype)
+            state = self._state
+        if state is not density:
+            state[...] = density
+        case2 = self._kernel(state, 0, 1, 1, self._alone, False, 1)[1]
+        if state is not out:
+            out[...] = state
         return int(case2)
 
 

@@ -79,3 +79,22 @@ def test_no_loop_with_walls():
     grid = pde.CartesianGrid([[0, 24], [0, 24]], 24, periodic=False)
     eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=3)
     assert eq.make_loop(eq.initial_state(grid, seed=0)) is None
+
+
+def test_a_transfer_alone_writes_any_layout(rng):
+    """In place, into a contiguous array, into a view: the same values."""
+    from pdegran.models.granular import TransferStage
+
+    cond = pdegran.Condition(alpha=3, epsilon=-3, radius=3, c=0.7, disc="lattice")
+    stage = TransferStage((20, 20), 1.0, cond)
+    density = rng.uniform(9, 11, (20, 20))
+    original = density.copy()
+    reference = np.empty_like(density)
+    case2 = stage(density, reference)
+    view = np.zeros((22, 22))[1:-1, 1:-1]  # like py-pde's data
+    assert stage(density, view) == case2
+    in_place = density.copy()
+    assert stage(in_place) == case2
+    np.testing.assert_array_equal(view, reference)
+    np.testing.assert_array_equal(in_place, reference)
+    np.testing.assert_array_equal(density, original)  # the input is left as it was
