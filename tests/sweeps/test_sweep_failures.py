@@ -91,8 +91,8 @@ class Cluster:
             f"--scheduler-file={info}",
             log=f"{info.stem}.log",
         )
-        wait_for(info.is_file, process)
-        self.address = json.loads(info.read_text())["address"]
+        wait_for(lambda: scheduler_address(info), process)
+        self.address = scheduler_address(info)
         return process
 
     def worker(self) -> subprocess.Popen:
@@ -121,6 +121,15 @@ def cluster(tmp_path):
     started = Cluster(tmp_path)
     yield started
     started.close()
+
+
+def scheduler_address(info: Path) -> str | None:
+    """The address in a scheduler file, None until Dask has written all of it (the
+    file appears before its contents)."""
+    try:
+        return json.loads(info.read_text())["address"]
+    except (FileNotFoundError, json.JSONDecodeError, KeyError):
+        return None
 
 
 def wait_for(condition, *processes: subprocess.Popen, timeout: float = 300) -> None:
