@@ -98,3 +98,17 @@ def test_a_transfer_alone_writes_any_layout(rng):
     np.testing.assert_array_equal(view, reference)
     np.testing.assert_array_equal(in_place, reference)
     np.testing.assert_array_equal(density, original)  # the input is left as it was
+
+
+def test_two_loops_on_one_grid_share_no_work_array():
+    """The model keeps one diffusion method per grid; each loop gets its spectrum,
+    so runs on the same grid may run at the same time (threads)."""
+    grid = pde.CartesianGrid([[0, 24], [0, 24]], 24, periodic=True)
+    eq = pdegran.GranularPDE(alpha=3, epsilon=-3, radius=3)
+    state = eq.initial_state(grid, seed=0)
+    (_, first), (_, second) = (eq.make_stages(state)[0] for _ in range(2))
+    assert first is second  # the cached method
+    factor_a, spectrum_a, _ = first.kernel_args()
+    factor_b, spectrum_b, _ = second.kernel_args()
+    assert factor_a is factor_b
+    assert not np.shares_memory(spectrum_a, spectrum_b)

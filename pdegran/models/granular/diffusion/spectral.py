@@ -48,8 +48,6 @@ class FourierDiffusion(DiffusionMethod):
         super().__init__(shape, dx, diffusion, **kwargs)
         symbol = self.walled_symbol() if self.walls else self.symbol()
         self._factor = np.exp(diffusion * symbol).astype(self.dtype, copy=False)
-        complex_type = np.result_type(self.dtype, np.complex64)
-        self._spectrum = np.empty(self._factor.shape, complex_type)  # work arrays
         self._axes = np.arange(2)
 
     @abstractmethod
@@ -62,8 +60,17 @@ class FourierDiffusion(DiffusionMethod):
 
     def kernel_args(self) -> tuple[np.ndarray, ...] | None:
         """The arrays of the compiled transforms (factor, spectrum, axes) on a
-        periodic grid; None with walls, whose transforms run in Python."""
-        return None if self.walls else (self._factor, self._spectrum, self._axes)
+        periodic grid; None with walls, whose transforms run in Python.
+
+        The spectrum is a new work array for each caller: models share a method
+        between runs on the same grid, which may run at the same time.
+        """
+        if self.walls:
+            return None
+        spectrum = np.empty(
+            self._factor.shape, np.result_type(self.dtype, np.complex64)
+        )
+        return self._factor, spectrum, self._axes
 
     def __call__(self, density: np.ndarray) -> None:
         """Diffuse `density` in place (in the density's type)."""
