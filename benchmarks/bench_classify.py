@@ -16,14 +16,12 @@ Run: ``NUMBA_NUM_THREADS=1 python benchmarks/bench_classify.py [--sizes 56 128]
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import statistics
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pde
+from _baseline import load_baseline
 
 import pdegran
 from pdegran.analysis import classify
@@ -39,16 +37,6 @@ PATTERNS = {
 OSCILLON = [pdegran.Condition(alpha=0.40, epsilon=-3)]
 """The high-mobility condition of the scene "oscillon-chain", in whose hysteresis band
 a patch cut from squares around a cell stays localized"""
-
-
-def load_baseline(name: str):
-    """The module `name` beside this file (a baseline kept as data)."""
-    path = Path(__file__).with_name(f"{name}.py")
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    spec.loader.exec_module(module)
-    return module
 
 
 classify_0_3_0 = load_baseline("_classify_0_3_0").classify_0_3_0

@@ -45,7 +45,6 @@ absolute times.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import os
 import re
@@ -54,13 +53,13 @@ import subprocess
 import sys
 import tempfile
 import time
-from pathlib import Path
 
 os.environ.setdefault("NUMBA_NRT_STATS", "1")  # count numba's allocations
 
 import numba as nb
 import numpy as np
 import pde
+from _baseline import load_baseline
 from numba.core.runtime import rtsys
 from scipy import fft
 
@@ -68,17 +67,6 @@ import pdegran
 from pdegran.models.granular import Condition, TransferStage
 from pdegran.models.granular._transfer_numpy import transfer_numpy
 from pdegran.models.granular.disc import make_disc
-
-
-def load_baseline(name: str):
-    """The module `name` beside this file (a baseline kept as data)."""
-    path = Path(__file__).with_name(f"{name}.py")
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    spec.loader.exec_module(module)
-    return module
-
 
 baseline_0_2_0 = load_baseline("_kernel_0_2_0")
 

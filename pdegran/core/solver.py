@@ -93,9 +93,8 @@ class MapSolver(SolverBase):
         """
         check_time_step(dt)
         loop = self.pde.make_loop(state)
-        steps = self.pde.make_steps(state) if loop is None else None
-        if loop is None:
-            loop = self._python_loop(steps)
+        if loop is None:  # no compiled loop: the model's steps in turn
+            loop = self._python_loop(self.pde.make_steps(state))
         self.info.update(dt=1.0, steps=0, dt_adaptive=False, stochastic=False)
         self.info["backend"] = "numba"
         self.info.update(dict.fromkeys(self.pde.step_info(0, state)))
