@@ -24,7 +24,9 @@ machine affects all candidates alike) and the medians of the per-round ratios:
    controller), which a sweep pays once per point.
 5. The readable NumPy twin against the kernel (128^2, R = 6).
 6. With ``--threads 2`` (and NUMBA_NUM_THREADS >= 2), a full step on 2 threads
-   against 1 (``--thread-size``, 512^2 by default).
+   against 1 (``--thread-size``, 512^2 by default), each stage alone, and arithmetic
+   alone (lines that stay in the L1 caches: how well the machine's cores run in
+   parallel at all).
 7. The vector width of the first stage's inner loops as numba compiles them, and the
    first stage with 512-bit vectors against it: the same code in processes run in
    turn, one with LLVM's preference for 256-bit vectors switched off
@@ -45,6 +47,7 @@ absolute times.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import re
@@ -416,6 +419,17 @@ def table_numpy(rounds):
     )
 
 
+@nb.njit(parallel=True)
+def _arithmetic(rows, repeats):
+    """Arithmetic on lines of 256 values that stay in each core's L1 cache: what the
+    machine's cores give in parallel, without memory traffic."""
+    for k in nb.prange(rows.shape[0]):
+        row = rows[k]
+        for _ in range(repeats):
+            for j in range(row.shape[0]):
+                row[j] = row[j] * 0.999999 + 1e-7
+
+
 def table_threads(threads: int, rounds: int, size: int = 512):
     """Section 6: a full step on several threads against one (wall time)."""
     available = nb.config.NUMBA_NUM_THREADS
@@ -425,21 +439,36 @@ def table_threads(threads: int, rounds: int, size: int = 512):
     state = patterned_state(size)
     eq = squares_model(6.0)
     steps_of_model = model_steps(eq, state)
+    ((transfer, diffuse),) = eq.make_stages(state)
     data = state.data.copy()
+    out = np.empty_like(data)
     steps = max(2, round(2e6 / size**2))
+    work = {
+        "full step": lambda: steps_of_model(data, steps),
+        "first stage": lambda: [transfer(state.data, out) for _ in range(steps)],
+        "second stage": lambda: [diffuse(data) for _ in range(steps)],
+        "arithmetic alone": lambda: _arithmetic(np.ones((64, 256)), 2000),
+    }
 
-    def run(number):
+    def run(number, what):
         nb.set_num_threads(number)
-        steps_of_model(data, steps)
+        work[what]()
 
     try:
-        candidates = {"1": lambda: run(1), "n": lambda: run(threads)}
+        candidates = {
+            f"{number} {what}": functools.partial(run, number, what)
+            for what in work
+            for number in (1, threads)
+        }
         result = InTurn(candidates, rounds, clock=time.perf_counter)
     finally:
         nb.set_num_threads(available)
+    ratios = ", ".join(
+        f"{what} {result.ratio(f'{threads} {what}', f'1 {what}'):.2f}" for what in work
+    )
     print(
-        f"\n6. {size}^2, R = 6: a full step on {threads} threads takes "
-        f"{result.ratio('n', '1'):.2f}x the time on one"
+        f"\n6. {size}^2, R = 6: on {threads} threads, the time of one thread times: "
+        f"{ratios}"
     )
 
 

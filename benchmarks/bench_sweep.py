@@ -167,6 +167,8 @@ def compare(args) -> None:
     if args.v020:
         variants["0.2.0"] = (Path(args.v020).resolve(), [])
     step = float(args.alpha.split(":")[2])
+    if args.keep:
+        Path(args.keep).mkdir(parents=True, exist_ok=True)
     folder = (
         contextlib.nullcontext(tempfile.mkdtemp(dir=args.keep))
         if args.keep

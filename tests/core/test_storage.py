@@ -204,6 +204,67 @@ def test_appends_to_a_file_py_pde_wrote(tmp_path, fields, compression):
         np.testing.assert_array_equal(reread.data, [f.data for f in fields])
 
 
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("compression", [True, False])
+def test_frames_read_back_exactly_shuffled_and_deflated(
+    tmp_path, rng, dtype, compression
+):
+    """A new file stores frames through HDF5's shuffle and gzip filters (or none);
+    HDF5 decodes the chunks the storage encoded itself to the values appended."""
+    import h5py
+
+    grid = pde.CartesianGrid([[0, 8], [0, 6]], [8, 6], periodic=True)
+    fields = [
+        pde.ScalarField(grid, rng.uniform(0, 10, (8, 6)).astype(dtype), dtype=dtype)
+        for _ in range(3)
+    ]
+    path = tmp_path / "run.h5"
+    storage = DurableFileStorage(path, compression=compression)
+    storage.start_writing(fields[0])
+    for t, field in enumerate(fields):
+        storage.append(field, t)
+    storage.end_writing()
+    with h5py.File(path, "r") as hdf:
+        assert hdf["data"].shuffle is compression
+        assert hdf["data"].compression == ("gzip" if compression else None)
+        assert hdf["data"].dtype == dtype
+    times, data = frames_in(path)
+    np.testing.assert_array_equal(times, np.arange(3))
+    np.testing.assert_array_equal(data, [f.data for f in fields])
+
+
+def test_frames_of_a_file_with_other_filters_are_encoded_by_hdf5(tmp_path, fields):
+    """Appending to a file whose filters the storage does not encode itself (here a
+    checksum filter) leaves the encoding to HDF5."""
+    import h5py
+
+    path = tmp_path / "run.h5"
+    storage = pde.FileStorage(path)
+    storage.start_writing(fields[0])
+    storage.append(fields[0], 0)
+    storage.end_writing()
+    with h5py.File(path, "a") as hdf:  # the same frames, with a checksum per chunk
+        old = hdf["data"]
+        values, attrs = old[...], dict(old.attrs)
+        del hdf["data"]
+        new = hdf.create_dataset(
+            "data",
+            data=values,
+            maxshape=(None, *values.shape[1:]),
+            chunks=(1, *values.shape[1:]),
+            fletcher32=True,
+        )
+        new.attrs.update(attrs)
+    storage = DurableFileStorage(path, write_mode="append")
+    storage.start_writing(fields[0])
+    for t in range(1, 5):
+        storage.append(fields[t], t)
+    storage.end_writing()
+    times, data = frames_in(path)
+    np.testing.assert_array_equal(times, np.arange(5))
+    np.testing.assert_array_equal(data, [f.data for f in fields])
+
+
 def test_other_data_shapes_are_refused_in_append_mode(tmp_path, fields):
     """Appending to a file of another grid fails before anything is written."""
     path = tmp_path / "run.h5"
