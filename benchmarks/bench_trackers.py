@@ -37,35 +37,35 @@ def _label(tracker) -> str:
     return name if storage is None else f"{name}({type(storage).__name__})"
 
 
+def _timed(handle, calls: list[float]):
+    """`handle`, timing each call into `calls`."""
+
+    def timed(field, t):
+        start = time.process_time()
+        try:
+            return handle(field, t)
+        finally:
+            calls.append(time.process_time() - start)
+
+    return timed
+
+
 @contextlib.contextmanager
 def timed_trackers(costs: dict[str, list[float]]):
-    """Time each tracker's calls of py-pde's tracker loop into `costs`."""
-    original = TrackerCollection.handle
+    """Time each tracker's calls into `costs`: py-pde's collection of a run's
+    trackers wraps each tracker's ``handle`` when the run starts."""
+    original = TrackerCollection.initialize
 
-    def handle(self, state, t, atol=1.0e-8):
-        # py-pde's loop, with a clock around each tracker's call
-        stop = None
-        for i, t_next in enumerate(self.tracker_action_times):
-            if t > t_next - atol:
-                tracker = self.trackers[i]
-                start = time.process_time()
-                try:
-                    tracker.handle(state, t)
-                except StopIteration as err:
-                    stop = err
-                costs[_label(tracker)].append(time.process_time() - start)
-                self.tracker_action_times[i] = tracker.interrupt.next(t)
-        if stop is not None:
-            raise stop
-        if self.trackers:
-            self.time_next_action = min(self.tracker_action_times)
-        return self.time_next_action
+    def initialize(self, field, info=None):
+        for tracker in self.trackers:
+            tracker.handle = _timed(tracker.handle, costs[_label(tracker)])
+        return original(self, field, info)
 
-    TrackerCollection.handle = handle
+    TrackerCollection.initialize = initialize
     try:
         yield
     finally:
-        TrackerCollection.handle = original
+        TrackerCollection.initialize = original
 
 
 def scene_costs(name: str, repeats: int, *, per_tracker: bool):

@@ -165,8 +165,11 @@ class DurableFileStorage(FileStorage):
         self.filename.parent.mkdir(parents=True, exist_ok=True)
         kwargs: dict[str, Any] = {}
         if self.compression:  # shuffled, the bytes of a value deflate faster and better
-            kwargs = {"compression": "gzip", "compression_opts": GZIP_LEVEL}
-            kwargs["shuffle"] = True
+            kwargs = {
+                "compression": "gzip",
+                "compression_opts": GZIP_LEVEL,
+                "shuffle": True,
+            }
         with self._replacing(copy=False) as hdf:
             for name, shape, dtype in [
                 ("times", (), np.double),
@@ -196,8 +199,9 @@ class DurableFileStorage(FileStorage):
             pipeline = tuple(
                 plist.get_filter(i)[0] for i in range(plist.get_nfilters())
             )
+            one_frame = data.chunks == (1, *self.data_shape)
+            self._direct = one_frame and pipeline in _FILTERS
             self._shuffle, self._deflate = _FILTERS.get(pipeline, (False, False))
-            self._direct = data.chunks == (1, *self.data_shape) and pipeline in _FILTERS
         with self._naming_failures():
             shutil.copyfile(self.filename, self._beside("spare"))
         self._behind = []
