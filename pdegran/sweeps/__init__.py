@@ -38,8 +38,10 @@ from .spec import SweepSpec, alpha_range, epsilon_range
 from .store import SweepDirectoryError, SweepStore
 from .sweep import SweepResult, run_sweep
 from .tasks import (
+    PREVIOUS,
     Chain,
     ClusterError,
+    Run,
     Task,
     TaskResult,
     TaskStore,
@@ -52,10 +54,12 @@ from .tasks import (
 from .transitions import Transition, find_transitions
 
 __all__ = [
+    "PREVIOUS",
     "Chain",
     "ClusterError",
     "EnsemblePoint",
     "EnsembleTransition",
+    "Run",
     "SweepDirectoryError",
     "SweepResult",
     "SweepSpec",

@@ -5,8 +5,10 @@ Each point is a task (:func:`~pdegran.sweeps.point.ramp_point`) that starts from
 previous point of its ramp, so the points of one epsilon and noise realization form
 a chain (the up ramp, then the down ramp from the up ramp's top) and the chains of
 all epsilons and realizations run side by side on
-:func:`~pdegran.sweeps.tasks.drive`. The client writes each point into the
-output directory as it comes back; the workers need no shared file system.
+:func:`~pdegran.sweeps.tasks.drive`. The points a ramp carries on go to the
+workers as a :class:`~pdegran.sweeps.tasks.Run`, many points per Dask task. The
+client writes each point into the output directory as it comes back; the workers
+need no shared file system.
 
 A refined sweep (``SweepSpec.refine``, the default) runs the points of an up ramp
 that start from fresh noise as a search for the onset (a coarse scan, then a
@@ -16,6 +18,7 @@ bisection, on the alpha grid) and the rest of the chain as the dense scan does
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import time
 from dataclasses import dataclass
@@ -28,8 +31,10 @@ from .ensemble import EnsembleTransition
 from .point import ramp_point
 from .store import NOISE, SweepStore, point_key
 from .tasks import (
+    PREVIOUS,
     WORKER_ENV,
     Chain,
+    Run,
     Task,
     TaskResult,
     connect,
@@ -113,26 +118,35 @@ def _point(
     )
 
 
+def _is_flat(record: dict[str, Any]) -> bool:
+    """Whether a point ended flat: a down ramp ends there, and an up ramp goes on
+    from fresh noise."""
+    return record["kind"] == "flat"
+
+
+def _carried(spec: SweepSpec, direction: str, i: int, r: int, alphas: range) -> Run:
+    """The points at `alphas` (indices) of a ramp, each from the one before, up to
+    the first flat one (the run's ``previous`` is to be set)."""
+    points = (_point(spec, direction, i, j, r, PREVIOUS) for j in alphas)
+    return Run(tuple(points), until=_is_flat)
+
+
 def _down(spec: SweepSpec, i: int, r: int, top: TaskResult, ended: list[int]) -> Chain:
     """The down ramp of epsilon `i` and realization `r` from the up ramp's `top`,
     which ends after its first flat point (the number of points it skips goes to
     `ended`)."""
     n = len(spec.alphas)
-    previous = top
-    for k, j in enumerate(range(n - 1, -1, -1)):
-        previous = yield _point(spec, "down", i, j, r, previous)
-        if previous.record["kind"] == "flat":
-            ended.append(n - 1 - k)
-            return
+    run = _carried(spec, "down", i, r, range(n - 1, -1, -1))
+    points = yield dataclasses.replace(run, previous=top)
+    ended.append(n - len(points))
 
 
 def _ramps(spec: SweepSpec, i: int, r: int, ended: list[int]) -> Chain:
     """The chain of epsilon `i` and realization `r`, dense: the up ramp, then the
     down ramp from its top."""
-    previous = None
-    for j in range(len(spec.alphas)):
-        previous = yield _point(spec, "up", i, j, r, previous)
-    yield from _down(spec, i, r, previous, ended)
+    up = (_point(spec, "up", i, j, r, PREVIOUS) for j in range(len(spec.alphas)))
+    points = yield Run(tuple(up))  # the first point, given None, starts from noise
+    yield from _down(spec, i, r, points[-1], ended)
 
 
 def _noise(spec: SweepSpec, i: int, j: int, r: int) -> Task:
@@ -179,11 +193,14 @@ def _refined_ramps(spec: SweepSpec, i: int, r: int, ended: list[int]) -> Chain:
         (j for j, r in found.items() if r.record["kind"] != "flat"), default=n - 1
     )
     ended.append(onset + 1 - len(found))  # skipped flat points, less the extra probes
-    previous = found[onset]
-    for j in range(onset + 1, n):
-        fresh = previous.record["kind"] == "flat" or not spec.carry_up
-        task = _noise(spec, i, j, r) if fresh else _point(spec, "up", i, j, r, previous)
-        previous = yield task
+    previous, j = found[onset], onset + 1
+    while j < n:
+        if _is_flat(previous.record) or not spec.carry_up:
+            previous, j = (yield _noise(spec, i, j, r)), j + 1
+        else:
+            run = _carried(spec, "up", i, r, range(j, n))
+            points = yield dataclasses.replace(run, previous=previous)
+            previous, j = points[-1], j + len(points)
     yield from _down(spec, i, r, previous, ended)
 
 

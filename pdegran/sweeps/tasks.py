@@ -19,6 +19,12 @@ back, so all chains run side by side; a task whose record is in the store is rea
 instead of run, so a resumed study recomputes nothing that was finished. The client
 writes each result as it comes back; the workers need no shared file system.
 
+A chain may also yield a :class:`Run`: tasks that each start from the result of the
+one before (a ramp's points). A run goes to a worker as one Dask task that computes
+as many of its tasks as it can in :data:`RUN_SECONDS` and returns their results, so
+a ramp of short points does not wait for a round trip through the client and the
+scheduler between points (about 30 ms on two busy cores, more than a 64^2 point).
+
 Each task runs through :func:`run_task`, which runs numba on one thread in the
 task's thread: parallelism is across tasks. Setting ``NUMBA_NUM_THREADS`` in a
 worker's environment is not enough, since numba reads it when it is first imported
@@ -42,6 +48,7 @@ import io
 import json
 import logging
 import os
+import time
 import uuid
 from collections.abc import Callable, Generator, Iterable, Iterator
 from dataclasses import dataclass, field
@@ -277,8 +284,81 @@ class TaskResult:
         return {"record": self.record, self.name: self.array}
 
 
-Chain = Generator[Task, TaskResult, None]
-"""A chain of tasks, which yields a task, receives its result and yields the next."""
+class _Previous:
+    """The type of :data:`PREVIOUS` (one object, also once unpickled)."""
+
+    def __repr__(self) -> str:
+        return "PREVIOUS"
+
+    def __reduce__(self) -> str:
+        return "PREVIOUS"  # pickled by name: the module's own object
+
+
+PREVIOUS = _Previous()
+"""Among the arguments of a task of a :class:`Run`: the result of the task before it
+(of the run's ``previous`` for its first task), as the dict that task returned."""
+
+RUN_SECONDS = 1.0
+"""float: a Dask task of a :class:`Run` returns after the first of its tasks that
+ends this long after it started (what a killed client can lose of each run)"""
+
+
+@dataclass(frozen=True)
+class Run:
+    """Tasks that run one after the other, each given the result of the one before.
+
+    A chain that yields a run receives the list of its tasks' :class:`TaskResult`,
+    in order, up to the first whose record meets `until` (or all of them). Tasks
+    already in the store are read, and the run goes on after the last one read.
+    """
+
+    tasks: tuple[Task, ...]
+    """tuple: the tasks, whose arguments hold :data:`PREVIOUS` where they take the
+    result of the one before"""
+    previous: TaskResult | None = None
+    """:class:`TaskResult`: what :data:`PREVIOUS` stands for in the first task"""
+    until: Callable[[dict[str, Any]], bool] | None = None
+    """callable: a module-level function of a record; the run ends after the first
+    task whose record it accepts (default: the run ends after its last task)"""
+
+    def ends_after(self, result: TaskResult) -> bool:
+        """bool: whether the run ends after the task of `result`"""
+        return self.until is not None and self.until(result.record)
+
+
+def run_tasks(
+    calls: list[tuple[Callable[..., dict[str, Any]], tuple]],
+    previous: Any,
+    until: Callable[[dict[str, Any]], bool] | None,
+    seconds: float,
+) -> list[dict[str, Any]]:
+    """The Dask task of (part of) a :class:`Run`: call each function in turn.
+
+    Args:
+        calls (list): The tasks' functions and arguments
+        previous: What :data:`PREVIOUS` stands for in the first call
+        until (callable, optional): The run ends after a result whose record it
+            accepts
+        seconds (float): Return after the first call that ends this long after the
+            first started
+
+    Returns:
+        list: the results of the calls made, in order
+    """
+    start, results = time.perf_counter(), []
+    for function, args in calls:
+        previous = function(*(previous if arg is PREVIOUS else arg for arg in args))
+        results.append(previous)
+        if until is not None and until(previous["record"]):
+            break
+        if time.perf_counter() - start >= seconds:
+            break
+    return results
+
+
+Chain = Generator[Task | Run, TaskResult | list[TaskResult], None]
+"""A chain of tasks, which yields a task (or a :class:`Run`), receives its result (a
+list of results) and yields the next."""
 
 
 def single(task: Task) -> Chain:
@@ -307,6 +387,7 @@ class _Driver:
         self.finished: distributed.as_completed | None = None  # from the first task
         self.waiting: dict[str, list[tuple[Chain, Task]]] = {}
         self.keys: dict[str, str] = {}
+        self.runs: dict[str, tuple[Chain, Run, list[TaskResult]]] = {}
         self.token = uuid.uuid4().hex[:8]  # Dask keys unique on a shared scheduler
         self.computed = 0
 
@@ -316,47 +397,108 @@ class _Driver:
             self.client = self.client()
         return self.client
 
-    def advance(self, chain: Chain, result: TaskResult | None = None) -> None:
+    def _submit(self, key: str, priority: float, function, *args) -> str:
+        """Submit `function(*args)` through :func:`run_task`; its Dask key."""
+        future = self._client().submit(
+            run_task,
+            function,
+            *args,
+            key=f"pdegran-{self.token}-{key}",
+            priority=priority,
+            pure=False,
+        )
+        if self.finished is None:
+            from distributed import as_completed
+
+            self.finished = as_completed([future])
+        else:
+            self.finished.add(future)
+        return future.key
+
+    def _stored(self, task: Task) -> TaskResult | None:
+        """The result of `task` read from the store, or None."""
+        known = self.store.read(task.key)
+        if known is None:
+            return None
+        return TaskResult(task.key, known, name=task.array, store=self.store)
+
+    def _read_run(self, run: Run, done: list[TaskResult]) -> bool:
+        """Add the run's next tasks found in the store to `done`; whether it ended."""
+        while len(done) < len(run.tasks) and not (done and run.ends_after(done[-1])):
+            stored = self._stored(run.tasks[len(done)])
+            if stored is None:
+                return False
+            done.append(stored)
+        return True
+
+    def advance(self, chain: Chain, result=None) -> None:
         """Feed results to `chain` until it asks for a task not yet finished."""
         try:
-            task = next(chain) if result is None else chain.send(result)
-            while (known := self.store.read(task.key)) is not None:
-                stored = TaskResult(task.key, known, name=task.array, store=self.store)
-                task = chain.send(stored)
+            step = next(chain) if result is None else chain.send(result)
+            while True:
+                if isinstance(step, Run):
+                    done: list[TaskResult] = []
+                    if not self._read_run(step, done):
+                        self._submit_run(chain, step, done)
+                        return
+                    step = chain.send(done)
+                elif (stored := self._stored(step)) is not None:
+                    step = chain.send(stored)
+                else:
+                    break
         except StopIteration:
             return
-        if task.key not in self.waiting:  # two chains may ask for the same task
-            future = self._client().submit(
-                run_task,
-                task.function,
-                *map(_argument, task.args),
-                key=f"pdegran-{self.token}-{task.key}",
-                priority=task.priority,
-                pure=False,
-            )
-            self.keys[future.key] = task.key
-            if self.finished is None:
-                from distributed import as_completed
+        if step.key not in self.waiting:  # two chains may ask for the same task
+            args = map(_argument, step.args)
+            dask_key = self._submit(step.key, step.priority, step.function, *args)
+            self.keys[dask_key] = step.key
+        self.waiting.setdefault(step.key, []).append((chain, step))
 
-                self.finished = as_completed([future])
-            else:
-                self.finished.add(future)
-        self.waiting.setdefault(task.key, []).append((chain, task))
+    def _submit_run(self, chain: Chain, run: Run, done: list[TaskResult]) -> None:
+        """Submit the tasks of `run` after those in `done` as one Dask task."""
+        rest = run.tasks[len(done) :]
+        calls = [(task.function, task.args) for task in rest]
+        previous = _argument(done[-1] if done else run.previous)
+        args = (run_tasks, calls, previous, run.until, RUN_SECONDS)
+        dask_key = self._submit(f"{rest[0].key}-run", rest[0].priority, *args)
+        self.runs[dask_key] = (chain, run, done)
+
+    def _write(self, task: Task, result: dict[str, Any]) -> TaskResult:
+        """Write the result of a task that ran; the result as its chain gets it."""
+        record = task.labels | result["record"]
+        array = result.get(task.array) if task.array else None
+        keep = task.keep is None or task.keep(record)
+        self.store.write(task.key, record, array if keep else None)
+        self.computed += 1
+        if self.on_result is not None:
+            self.on_result(task, record)
+        return TaskResult(task.key, record, name=task.array, array=array)
 
     def collect(self, future) -> None:
         """Write a task that came back, then advance the chains waiting for it."""
+        if future.key in self.runs:
+            self._collect_run(future)
+            return
         key = self.keys.pop(future.key)
         result = _result(future, key)
         for i, (chain, task) in enumerate(self.waiting.pop(key)):
-            record = task.labels | result["record"]
-            array = result.get(task.array) if task.array else None
             if i == 0:  # written (and counted) once, with the first chain's labels
-                keep = task.keep is None or task.keep(record)
-                self.store.write(key, record, array if keep else None)
-                self.computed += 1
-                if self.on_result is not None:
-                    self.on_result(task, record)
+                record = self._write(task, result).record
+            else:
+                record = task.labels | result["record"]
+            array = result.get(task.array) if task.array else None
             done = TaskResult(key, record, name=task.array, array=array, future=future)
+            self.advance(chain, done)
+
+    def _collect_run(self, future) -> None:
+        """Write the tasks of a run that came back; go on with the run or the chain."""
+        chain, run, done = self.runs.pop(future.key)
+        results = _result(future, run.tasks[len(done)].key)
+        for task, result in zip(run.tasks[len(done) :], results, strict=False):
+            done.append(self._write(task, result))
+        if len(done) < len(run.tasks) and not run.ends_after(done[-1]):
+            self._submit_run(chain, run, done)
+        else:
             self.advance(chain, done)
 
 
@@ -393,7 +535,8 @@ def drive(
     Each chain's next task is submitted as soon as the previous one is back (results
     stream back with :class:`distributed.as_completed`); a task already in the store
     is read, not run. Two chains that ask for the same key share one run, and its
-    record is written with the first chain's labels.
+    record is written with the first chain's labels. The tasks of a :class:`Run` go
+    to a worker together, as many as it computes in :data:`RUN_SECONDS` at a time.
 
     Args:
         chains (iterable of generators): The chains (see :data:`Chain`)
@@ -417,6 +560,15 @@ def drive(
 
 
 # --- clusters -----------------------------------------------------------------------
+MALLOC_SETTING = "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_"
+"""str: the Dask setting that :func:`local_cluster` sets to None. Dask starts its
+worker processes with ``MALLOC_TRIM_THRESHOLD_=65536``, which makes glibc return
+freed memory to the system at once and fixes its threshold for serving allocations
+by ``mmap`` at 128 KiB, so a task that allocates and frees arrays the size of a 128^2
+density faults their pages in anew each time (a third more time per point, spent in
+the kernel); None keeps glibc's defaults (a value set in the environment still wins)."""
+
+
 def default_workers() -> int:
     """int: the number of cores this process may use"""
     return (
@@ -429,6 +581,9 @@ def default_workers() -> int:
 def local_cluster(workers: int | None = None) -> distributed.LocalCluster:
     """A Dask cluster on this machine: one single-threaded worker process per core.
 
+    Its workers start with glibc's own settings of memory allocation (see
+    :data:`MALLOC_SETTING`).
+
     Args:
         workers (int, optional): Number of worker processes (default: the cores)
 
@@ -436,15 +591,17 @@ def local_cluster(workers: int | None = None) -> distributed.LocalCluster:
         :class:`distributed.LocalCluster`: the cluster (a dashboard, if bokeh is
         installed, on a free port: several sweeps may run side by side)
     """
+    import dask
     from distributed import LocalCluster
 
-    return LocalCluster(
-        n_workers=workers or default_workers(),
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=":0",
-        env=WORKER_ENV,
-    )
+    with dask.config.set({MALLOC_SETTING: None}):  # each Nanny reads it as it starts
+        return LocalCluster(
+            n_workers=workers or default_workers(),
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=":0",
+            env=WORKER_ENV,
+        )
 
 
 def _scheduler_client(address: str) -> distributed.Client:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import pickle
 import signal
 import subprocess
 import sys
@@ -12,7 +13,18 @@ import numpy as np
 import pytest
 
 from pdegran.core.io import json_digest
-from pdegran.sweeps import SweepSpec, Task, TaskStore, drive, ramp_point, single
+from pdegran.sweeps import (
+    PREVIOUS,
+    Run,
+    SweepSpec,
+    Task,
+    TaskStore,
+    drive,
+    ramp_point,
+    single,
+)
+from pdegran.sweeps import tasks as tasks_module
+from pdegran.sweeps.tasks import run_tasks
 
 TINY = SweepSpec(
     epsilons=(-3.0, 3.0), alphas=(2.0, 3.0, 4.0), steps=20, size=16, radius=3.0
@@ -98,6 +110,101 @@ def test_chains_asking_for_one_task_share_its_run(tmp_path, dask_client):
     assert got == [1, 2]
     assert store.read("same")["who"] == 1
     assert drive([single(Task("same", ramp_point))], store, refuse) == 0
+
+
+def up_run(spec: SweepSpec, i: int, *, until=None) -> Run:
+    """The up ramp of epsilon `i` as a run (the keys and labels of :func:`ramp`)."""
+    tasks = (
+        Task(
+            key=f"e{i}-a{j}",
+            function=ramp_point,
+            args=(spec.to_dict(), spec.epsilons[i], alpha, "up", PREVIOUS),
+            array="state",
+            labels={"chain": i},
+        )
+        for j, alpha in enumerate(spec.alphas)
+    )
+    return Run(tuple(tasks), until=until)
+
+
+def run_chain(run: Run, got: list):
+    """A chain of one run, which puts the results it gets into `got`."""
+    got.extend((yield run))
+
+
+def past_three(record) -> bool:
+    """A run's end: the first point at alpha 3 or more."""
+    return record["alpha"] >= 3.0
+
+
+def test_previous_pickles_as_itself():
+    """PREVIOUS is one object, also after a trip to a worker."""
+    assert pickle.loads(pickle.dumps(PREVIOUS)) is PREVIOUS
+    assert repr(PREVIOUS) == "PREVIOUS"
+
+
+def test_run_gives_what_single_tasks_give(tmp_path, dask_client):
+    """A run of a ramp's points (each from the one before) writes the same files as
+    the chain of single tasks, and its chain gets all results in order."""
+    singles, runs = TaskStore(tmp_path / "singles"), TaskStore(tmp_path / "runs")
+    seen: list = []
+    assert drive([ramp(TINY, i, seen) for i in (0, 1)], singles, dask_client) == 6
+    got: list[list] = [[], []]
+    chains = [run_chain(up_run(TINY, i), got[i]) for i in (0, 1)]
+    assert drive(chains, runs, dask_client) == 6
+    assert [[r.record["alpha"] for r in results] for results in got] == [
+        [2.0, 3.0, 4.0]
+    ] * 2
+    by_point = {(record["chain"], record["alpha"]): array for record, array in seen}
+    for result in got[0] + got[1]:
+        record = result.record
+        np.testing.assert_array_equal(
+            result.array, by_point[record["chain"], record["alpha"]]
+        )
+    names = sorted(p.name for p in singles.path.iterdir())
+    assert sorted(p.name for p in runs.path.iterdir()) == names
+    for name in names:
+        assert (runs.path / name).read_bytes() == (singles.path / name).read_bytes()
+
+
+def test_run_ends_after_until_and_resumes(tmp_path, dask_client):
+    """A run ends after the first record `until` accepts; resumed, it reads what
+    the store holds and computes only the tasks after it."""
+    store = TaskStore(tmp_path)
+    got: list = []
+    assert (
+        drive([run_chain(up_run(TINY, 0, until=past_three), got)], store, dask_client)
+        == 2
+    )
+    assert [r.record["alpha"] for r in got] == [2.0, 3.0]
+    assert store.keys() == ["e0-a0", "e0-a1"]
+    full = TaskStore(tmp_path / "full")
+    assert drive([run_chain(up_run(TINY, 0), [])], full, dask_client) == 3
+    (full.path / "e0-a2.json").unlink()  # a client killed before the last record
+    again: list = []
+    assert drive([run_chain(up_run(TINY, 0), again)], full, dask_client) == 1
+    assert [r.record["alpha"] for r in again] == [2.0, 3.0, 4.0]
+    assert drive([run_chain(up_run(TINY, 0), [])], full, refuse) == 0
+
+
+def test_run_goes_on_where_its_time_is_up(tmp_path, dask_client, monkeypatch):
+    """With no time per Dask task, each task of a run is a Dask task of its own,
+    and the files are those of a run in one piece."""
+    from distributed import get_task_stream
+
+    calls = [(ramp_point, task.args) for task in up_run(TINY, 1).tasks]
+    assert len(run_tasks(calls, None, None, 0.0)) == 1
+    assert len(run_tasks(calls, None, None, 60.0)) == 3
+    whole, pieces = TaskStore(tmp_path / "whole"), TaskStore(tmp_path / "pieces")
+    with get_task_stream(dask_client) as stream:
+        assert drive([run_chain(up_run(TINY, 1), [])], whole, dask_client) == 3
+    assert len(stream.data) == 1
+    monkeypatch.setattr(tasks_module, "RUN_SECONDS", 0.0)
+    with get_task_stream(dask_client) as stream:
+        assert drive([run_chain(up_run(TINY, 1), [])], pieces, dask_client) == 3
+    assert len(stream.data) == 3
+    for name in sorted(p.name for p in whole.path.iterdir()):
+        assert (pieces.path / name).read_bytes() == (whole.path / name).read_bytes()
 
 
 def test_failing_task_raises_and_writes_nothing(tmp_path, dask_client):

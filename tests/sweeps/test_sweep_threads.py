@@ -107,3 +107,52 @@ def test_worker_that_imported_numba_early_runs_one_thread(tmp_path, started):
     if started:
         default = numba.config.NUMBA_DEFAULT_NUM_THREADS  # as numba first read it
         assert lines[0] == f"[{default}]"
+
+
+MALLOC = """
+import os
+
+from distributed import Client, LocalCluster
+
+from pdegran.sweeps import local_cluster
+
+
+def trim():
+    return os.environ.get("MALLOC_TRIM_THRESHOLD_")
+
+
+if __name__ == "__main__":
+    with local_cluster(1) as cluster, Client(cluster) as client:
+        print(list(client.run(trim).values()))
+    with (
+        LocalCluster(n_workers=1, processes=True, dashboard_address=":0") as cluster,
+        Client(cluster) as client,
+    ):
+        print(list(client.run(trim).values()))
+"""
+
+
+@pytest.mark.slow
+def test_local_cluster_workers_keep_the_default_malloc(tmp_path):
+    """The workers of local_cluster start without Dask's MALLOC_TRIM_THRESHOLD_
+    (which makes every task's large arrays fault their pages in anew); Dask's own
+    LocalCluster, started after it in the same process, still sets it."""
+    import dask
+
+    from pdegran.sweeps.tasks import MALLOC_SETTING
+
+    script = tmp_path / "malloc.py"
+    script.write_text(MALLOC)
+    env = {k: v for k, v in os.environ.items() if k != "MALLOC_TRIM_THRESHOLD_"}
+    done = subprocess.run(
+        [sys.executable, str(script)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    dasks = dask.config.get(MALLOC_SETTING, None)
+    expected = ["[None]", f"[{None if dasks is None else str(dasks)!r}]"]
+    assert done.stdout.strip().splitlines() == expected
