@@ -26,7 +26,9 @@ machine affects all candidates alike) and the medians of the per-round ratios:
 6. With ``--threads 2`` (and NUMBA_NUM_THREADS >= 2), a full step on 2 threads
    against 1 (``--thread-size``, 512^2 by default), each stage alone, and arithmetic
    alone (lines that stay in the L1 caches: how well the machine's cores run in
-   parallel at all).
+   parallel at all). The full step's transforms run in blocks of lines on numba's
+   threads (``diffuse_lines``); the second stage alone is the stage's own call,
+   whose transforms run on DUCC0's threads.
 7. The vector width of the first stage's inner loops as numba compiles them, and the
    first stage with 512-bit vectors against it: the same code in processes run in
    turn, one with LLVM's preference for 256-bit vectors switched off

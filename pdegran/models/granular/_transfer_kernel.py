@@ -60,7 +60,7 @@ from typing import TYPE_CHECKING
 import numba as nb
 import numpy as np
 
-from .diffusion._spectral_kernel import diffuse_spectral
+from .diffusion._spectral_kernel import diffuse_lines
 from .functions import compiled_function, paper_mobility, paper_slope
 
 if TYPE_CHECKING:
@@ -359,10 +359,10 @@ def map_steps_paper(state, first, last, period, conditions, diffuse, threads):
         conditions: Two conditions (the same one twice if period is 1), each as
             (transfer, diffusion): the transfer's (work, disc, c, scale_args,
             domain), see :func:`_transfer`, and the spectral diffusion's
-            (factor, spectrum, axes), see ``diffuse_spectral`` (placeholders of
+            (factor, spectrum, axes), see ``diffuse_lines`` (placeholders of
             those types without `diffuse`)
         diffuse: Whether a step diffuses after the transfer (else it transfers only)
-        threads: Number of threads of the transforms
+        threads: Number of threads (numba's) of the transforms
 
     All floating point arrays and scalars have the density's type.
     Returns (steps, case2, finite): the number of steps that kept the state finite
@@ -377,7 +377,7 @@ def map_steps_paper(state, first, last, period, conditions, diffuse, threads):
         case2 = _transfer(state, work, disc, c, scale_args, domain)
         if diffuse:
             factor, spectrum, axes = diffusion_args
-            diffuse_spectral(state, factor, spectrum, axes, threads)
+            diffuse_lines(state, factor, spectrum, axes, threads)
         if not _all_finite(state):
             return n - first, case2, False
     return last - first, case2, True
@@ -403,7 +403,7 @@ def _specialise(
     if domain:
         namespace["_mark_domain"] = _mark_outside
         namespace["_clear_domain"] = _clear_outside
-        namespace["diffuse_spectral"] = _no_spectral_diffusion
+        namespace["diffuse_lines"] = _no_spectral_diffusion
 
     def copy(dispatcher, name, **options):
         func = types.FunctionType(dispatcher.py_func.__code__, namespace, name)
