@@ -18,7 +18,6 @@ bisection, on the alpha grid) and the rest of the chain as the dense scan does
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 import time
 from dataclasses import dataclass
@@ -124,11 +123,18 @@ def _is_flat(record: dict[str, Any]) -> bool:
     return record["kind"] == "flat"
 
 
-def _carried(spec: SweepSpec, direction: str, i: int, r: int, alphas: range) -> Run:
-    """The points at `alphas` (indices) of a ramp, each from the one before, up to
-    the first flat one (the run's ``previous`` is to be set)."""
+def _carried(
+    spec: SweepSpec,
+    direction: str,
+    i: int,
+    r: int,
+    alphas: range,
+    previous: TaskResult,
+) -> Run:
+    """The points at `alphas` (indices) of a ramp, the first from `previous` and
+    each other from the one before, up to the first flat one."""
     points = (_point(spec, direction, i, j, r, PREVIOUS) for j in alphas)
-    return Run(tuple(points), until=_is_flat)
+    return Run(tuple(points), previous, until=_is_flat)
 
 
 def _down(spec: SweepSpec, i: int, r: int, top: TaskResult, ended: list[int]) -> Chain:
@@ -136,8 +142,7 @@ def _down(spec: SweepSpec, i: int, r: int, top: TaskResult, ended: list[int]) ->
     which ends after its first flat point (the number of points it skips goes to
     `ended`)."""
     n = len(spec.alphas)
-    run = _carried(spec, "down", i, r, range(n - 1, -1, -1))
-    points = yield dataclasses.replace(run, previous=top)
+    points = yield _carried(spec, "down", i, r, range(n - 1, -1, -1), top)
     ended.append(n - len(points))
 
 
@@ -198,8 +203,7 @@ def _refined_ramps(spec: SweepSpec, i: int, r: int, ended: list[int]) -> Chain:
         if _is_flat(previous.record) or not spec.carry_up:
             previous, j = (yield _noise(spec, i, j, r)), j + 1
         else:
-            run = _carried(spec, "up", i, r, range(j, n))
-            points = yield dataclasses.replace(run, previous=previous)
+            points = yield _carried(spec, "up", i, r, range(j, n), previous)
             previous, j = points[-1], j + len(points)
     yield from _down(spec, i, r, previous, ended)
 

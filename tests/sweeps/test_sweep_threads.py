@@ -84,17 +84,13 @@ if __name__ == "__main__":
 """
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("started", [False, True])
-def test_worker_that_imported_numba_early_runs_one_thread(tmp_path, started):
-    """A worker whose main module imported numba before Dask set its environment
-    (the ``pdegran`` command's workers) runs tasks on one thread and compiles, also
-    where its pool was started (with two threads) before the first task."""
-    script = tmp_path / "parent.py"
-    script.write_text(PARENT)
-    env = {k: v for k, v in os.environ.items() if k != "NUMBA_NUM_THREADS"}
+def run_script(path, text: str, args: list[str], *, unset: str) -> list[str]:
+    """The lines that the script `text`, written to `path`, prints when run with
+    `args` in a new process whose environment lacks the variable `unset`."""
+    path.write_text(text)
+    env = {k: v for k, v in os.environ.items() if k != unset}
     done = subprocess.run(
-        [sys.executable, str(script), *(["started"] if started else [])],
+        [sys.executable, str(path), *args],
         capture_output=True,
         text=True,
         env=env,
@@ -102,7 +98,17 @@ def test_worker_that_imported_numba_early_runs_one_thread(tmp_path, started):
         check=False,
     )
     assert done.returncode == 0, done.stderr[-2000:]
-    lines = done.stdout.strip().splitlines()
+    return done.stdout.strip().splitlines()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("started", [False, True])
+def test_worker_that_imported_numba_early_runs_one_thread(tmp_path, started):
+    """A worker whose main module imported numba before Dask set its environment
+    (the ``pdegran`` command's workers) runs tasks on one thread and compiles, also
+    where its pool was started (with two threads) before the first task."""
+    args = ["started"] if started else []
+    lines = run_script(tmp_path / "parent.py", PARENT, args, unset="NUMBA_NUM_THREADS")
     assert lines[-1] == "(1, 1)"
     if started:
         default = numba.config.NUMBA_DEFAULT_NUM_THREADS  # as numba first read it
@@ -138,21 +144,12 @@ def test_local_cluster_workers_keep_the_default_malloc(tmp_path):
     (which makes every task's large arrays fault their pages in anew); Dask's own
     LocalCluster, started after it in the same process, still sets it."""
     import dask
+    import distributed  # noqa: F401 (its import loads Dask's settings of workers)
 
     from pdegran.sweeps.tasks import MALLOC_SETTING
 
-    script = tmp_path / "malloc.py"
-    script.write_text(MALLOC)
-    env = {k: v for k, v in os.environ.items() if k != "MALLOC_TRIM_THRESHOLD_"}
-    done = subprocess.run(
-        [sys.executable, str(script)],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=120,
-        check=False,
+    lines = run_script(
+        tmp_path / "malloc.py", MALLOC, [], unset="MALLOC_TRIM_THRESHOLD_"
     )
-    assert done.returncode == 0, done.stderr[-2000:]
     dasks = dask.config.get(MALLOC_SETTING, None)
-    expected = ["[None]", f"[{None if dasks is None else str(dasks)!r}]"]
-    assert done.stdout.strip().splitlines() == expected
+    assert lines == ["[None]", f"[{None if dasks is None else str(dasks)!r}]"]
