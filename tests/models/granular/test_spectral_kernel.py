@@ -21,8 +21,9 @@ def in_blocks(density, factor, spectrum, axes, blocks):
 @pytest.mark.parametrize("shape", [(24, 24), (33, 17), (16, 40)])
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
 def test_blocks_of_lines_give_the_one_call_bit_for_bit(rng, shape, dtype):
-    """Row and column blocks of any number (more than the threads, too) give
-    DUCC0's 2-D transforms exactly, on odd and uneven shapes."""
+    """Row and column blocks of any number (more than the threads, and more than
+    the lines: empty blocks) give DUCC0's 2-D transforms exactly, on odd and uneven
+    shapes."""
     density = (10 * rng.random(shape)).astype(dtype)
     k0 = np.fft.fftfreq(shape[0])[:, None]
     k1 = np.fft.rfftfreq(shape[1])[None, :]
@@ -31,7 +32,7 @@ def test_blocks_of_lines_give_the_one_call_bit_for_bit(rng, shape, dtype):
     axes = np.arange(2)
     expected = density.copy()
     diffuse_spectral(expected, factor, spectrum, axes, 1)
-    for blocks in (1, 2, 3, 5):
+    for blocks in (1, 2, 3, 5, 40):
         data = density.copy()
         in_blocks(data, factor, spectrum, axes, blocks)
         np.testing.assert_array_equal(data, expected)

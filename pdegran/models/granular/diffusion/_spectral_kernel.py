@@ -9,10 +9,10 @@ compile on a cold cache. Loops replace array expressions for the same reason.
 
 On several threads the map's loop over steps diffuses with :func:`diffuse_lines`,
 which shares the lines of each axis out among numba's threads itself: on two cores
-DUCC0's own threads gave a 512^2 transform pair 1.3 times one thread's speed, and
-numba's threads, which the first stage has just used, twice that. A 1-D transform
-of a line does not depend on which lines are transformed with it, so both give the
-same result, bit for bit.
+a 512^2 transform pair ran 1.3 times as fast as on one thread on DUCC0's own threads,
+and 2.2 times as fast in blocks on numba's threads, which the first stage has just
+used. A 1-D transform of a line does not depend on which lines are transformed with
+it, so both give the same result, bit for bit.
 """
 
 from __future__ import annotations
