@@ -321,9 +321,11 @@ class Run:
     """callable: a module-level function of a record; the run ends after the first
     task whose record it accepts (default: the run ends after its last task)"""
 
-    def ends_after(self, result: TaskResult) -> bool:
-        """bool: whether the run ends after the task of `result`"""
-        return self.until is not None and self.until(result.record)
+    def finished(self, done: list[TaskResult]) -> bool:
+        """bool: whether the run ends with the results `done` of its first tasks"""
+        if len(done) == len(self.tasks):
+            return True
+        return bool(done) and self.until is not None and self.until(done[-1].record)
 
 
 def run_tasks(
@@ -349,9 +351,8 @@ def run_tasks(
     for function, args in calls:
         previous = function(*(previous if arg is PREVIOUS else arg for arg in args))
         results.append(previous)
-        if until is not None and until(previous["record"]):
-            break
-        if time.perf_counter() - start >= seconds:
+        ended = until is not None and until(previous["record"])
+        if ended or time.perf_counter() - start >= seconds:
             break
     return results
 
@@ -424,7 +425,7 @@ class _Driver:
 
     def _read_run(self, run: Run, done: list[TaskResult]) -> bool:
         """Add the run's next tasks found in the store to `done`; whether it ended."""
-        while len(done) < len(run.tasks) and not (done and run.ends_after(done[-1])):
+        while not run.finished(done):
             stored = self._stored(run.tasks[len(done)])
             if stored is None:
                 return False
@@ -496,10 +497,10 @@ class _Driver:
         results = _result(future, run.tasks[len(done)].key)
         for task, result in zip(run.tasks[len(done) :], results, strict=False):
             done.append(self._write(task, result))
-        if len(done) < len(run.tasks) and not run.ends_after(done[-1]):
-            self._submit_run(chain, run, done)
-        else:
+        if run.finished(done):
             self.advance(chain, done)
+        else:
+            self._submit_run(chain, run, done)
 
 
 def _result(future: distributed.Future, key: str) -> dict[str, Any]:
